@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+project(safefall VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+find_package(mujoco 2.2 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+# Warnings as errors on our own code only (applied per target below).
+set(SAFEFALL_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+set(SAFEFALL_MODEL_DIR "${CMAKE_SOURCE_DIR}/models/nao")
+set(SAFEFALL_WEB_DIR "${CMAKE_SOURCE_DIR}/web")
+
+# safefall_library(<name> DIRS <dir>... LIBS <lib>...): a static library of every .cc in DIRS.
+function(safefall_library name)
+  cmake_parse_arguments(ARG "" "" "DIRS;LIBS" ${ARGN})
+  set(srcs)
+  foreach(dir IN LISTS ARG_DIRS)
+    file(GLOB dir_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${dir}/*.cc")
+    list(APPEND srcs ${dir_srcs})
+  endforeach()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${SAFEFALL_WARNINGS})
+  target_link_libraries(${name} PUBLIC ${ARG_LIBS})
+  target_compile_definitions(${name} PUBLIC
+    SAFEFALL_MODEL_DIR="${SAFEFALL_MODEL_DIR}" SAFEFALL_WEB_DIR="${SAFEFALL_WEB_DIR}"
+    SAFEFALL_VERSION="${PROJECT_VERSION}")
+endfunction()
+
+# Layers (DESIGN §5, STYLE 14). controller/ never links Beast.
+safefall_library(safefall_solver DIRS controller/solver
+  LIBS mujoco::mujoco Eigen3::Eigen)
+safefall_library(safefall_controller DIRS controller controller/estimation controller/fall
+  LIBS safefall_solver)
+safefall_library(safefall_sim DIRS server/sim
+  LIBS safefall_controller nlohmann_json::nlohmann_json Threads::Threads)
+safefall_library(safefall_session DIRS server/session
+  LIBS safefall_sim)
+safefall_library(safefall_api DIRS server/api
+  LIBS safefall_session Boost::boost)
+
+file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/server/app/*.cc")
+add_executable(safefall ${app_srcs})
+target_compile_options(safefall PRIVATE ${SAFEFALL_WARNINGS})
+target_link_libraries(safefall PRIVATE safefall_api)
+
+enable_testing()
+add_subdirectory(tests)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()

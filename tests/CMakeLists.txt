@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# safefall_test_dir(<name> DIR <dir> LIBS <lib>...): one GoogleTest executable from every
+# *_test.cc in tests/<dir>, each test registered with CTest. Skipped while the dir is empty.
+function(safefall_test_dir name)
+  cmake_parse_arguments(ARG "" "DIR;TIMEOUT" "LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/*_test.cc")
+  if(NOT srcs)
+    return()
+  endif()
+  file(GLOB support CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc")
+  add_executable(${name} ${srcs} ${support})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${SAFEFALL_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    SAFEFALL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SAFEFALL_BINARY="$<TARGET_FILE:safefall>")
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+safefall_test_dir(models_tests DIR models LIBS safefall_sim)
+safefall_test_dir(solver_tests DIR controller/solver LIBS safefall_solver)
+safefall_test_dir(estimation_tests DIR controller/estimation LIBS safefall_controller)
+safefall_test_dir(fall_tests DIR controller/fall LIBS safefall_controller)
+safefall_test_dir(sim_tests DIR sim LIBS safefall_sim)
+safefall_test_dir(session_tests DIR session LIBS safefall_session)
+safefall_test_dir(api_tests DIR api LIBS safefall_api)
+safefall_test_dir(scenario_tests DIR scenarios LIBS safefall_sim TIMEOUT 900)
