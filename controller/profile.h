@@ -1,0 +1,59 @@
+// The paper's Table I as a switch: what the controller can know and do on a backend.
+// `ideal` is the paper's simulation, `nao_hardware` its experiment. Plain config struct;
+// every backend honours it (DESIGN §3).
+#pragma once
+
+#include <string>
+
+namespace safefall {
+
+struct Profile {
+  std::string name = "ideal";
+  double control_period_s = 0.001;    // 1 kHz ideal, ≈ 1/30 s on the hardware
+  double command_latency_s = 0.0;     // delay from WriteCommand to the actuators
+  bool joint_velocities = true;       // ideal: exact q̇; hardware: angles only
+  bool ground_truth_pose = true;      // ideal: exact body pose; hardware: estimated (Eq. 10–13)
+  bool has_yaw = true;                // hardware: only with the extra IMU (paper Fig. 5)
+  double joint_angle_noise_rad = 0.0; // encoder noise (12-bit: 0.1°, NAO_FACTS §6.1)
+  double imu_angle_noise_rad = 0.0;   // roll/pitch noise of the on-board filter
+  double yaw_drift_rad_s = 0.0;       // drift of the extra IMU's yaw
+  double fsr_noise_N = 0.0;
+  double torque_scale = 1.0;          // fraction of stall torque available (stall under load)
+
+  static Profile Ideal();
+  static Profile NaoHardware();
+  // Returns false for an unknown name.
+  [[nodiscard]] static bool FromName(const std::string& name, Profile& out);
+};
+
+inline Profile Profile::Ideal() { return Profile{}; }
+
+inline Profile Profile::NaoHardware() {
+  Profile p;
+  p.name = "nao_hardware";
+  p.control_period_s = 1.0 / 30.0;
+  p.command_latency_s = 0.02;  // ALMotion runs at 50 Hz (NAO_FACTS §5.2): ≈ one cycle late
+  p.joint_velocities = false;
+  p.ground_truth_pose = false;
+  p.has_yaw = true;
+  p.joint_angle_noise_rad = 0.0017;  // 0.1° encoder resolution
+  p.imu_angle_noise_rad = 0.005;
+  p.yaw_drift_rad_s = 0.002;
+  p.fsr_noise_N = 0.1;
+  p.torque_scale = 0.8;
+  return p;
+}
+
+inline bool Profile::FromName(const std::string& name, Profile& out) {
+  if (name == "ideal") {
+    out = Ideal();
+    return true;
+  }
+  if (name == "nao_hardware") {
+    out = NaoHardware();
+    return true;
+  }
+  return false;
+}
+
+}  // namespace safefall

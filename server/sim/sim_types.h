@@ -1,0 +1,119 @@
+// Plain data exchanged between the simulation, the session loop, the CLI and the API:
+// pushes, objects, trial requests and results, live snapshots. No behaviour here; JSON lives in
+// server/api/json_codec.h. Units in names; headings are API headings (controller/heading.h).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/fall/fall_config.h"
+#include "controller/profile.h"
+#include "controller/robot_interface.h"
+
+namespace safefall {
+
+inline constexpr const char* kPoseNames[] = {"stand", "single_support_left", "single_support_right"};
+
+struct PushSpec {
+  double heading_deg = 0.0;  // direction the force pushes toward (0 = from behind)
+  double force_N = 0.0;
+  double duration_s = 0.0;
+  std::string body = "torso";
+  std::optional<double> height_m;  // application height above the floor; default: body CoM
+  bool release_on_trigger = false; // end the push when the fall controller triggers
+};
+
+struct ObjectSpec {
+  std::string name;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.05;
+  double height_m = 0.3;
+  double weight = 1.0;  // importance for the auto planner (person > vase > wall)
+};
+
+struct TrialRequest {
+  std::string pose = "stand";
+  PushSpec push;
+  FallControllerConfig controller;
+  std::vector<ObjectSpec> objects;
+  Profile profile;
+  std::uint64_t seed = 0;
+  double max_time_s = 3.0;
+  double push_delay_s = 0.2;  // settle time before the push starts
+};
+
+// One sample of a trial's track (10 ms apart): CoM and the support quantities.
+struct TrackSample {
+  double t_s = 0.0;
+  Eigen::Vector3d p_W_com = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector2d> p_W_cop;
+  Eigen::Vector2d p_W_capture_point = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> support_polygon_W;
+  double lean_rad = 0.0;
+};
+
+struct TrialEvent {
+  double t_s = 0.0;
+  std::string event;   // "push_started", "fall_detected", "action_started", "fallen", ...
+  std::string detail;  // optional free text
+};
+
+struct TrialResult {
+  int id = 0;
+  std::string source = "api";  // "api" | "live" | "cli" | "sweep"
+  bool fell = false;
+  bool diverged = false;
+  std::optional<double> fall_heading_deg;
+  std::optional<double> predicted_heading_deg;
+  std::optional<double> default_heading_deg;
+  std::optional<double> time_to_fall_s;   // from the trigger (or push start) to the fall end
+  std::optional<double> trigger_time_s;
+  std::optional<double> fall_end_time_s;
+  std::string support_action_used = "none";
+  bool inertia_shaping = false;
+  std::vector<std::string> objects_hit;
+  std::vector<TrackSample> com_track;
+  std::vector<TrialEvent> events;
+  TrialRequest request;  // echo of what was run
+};
+
+struct BodyPose {
+  std::string name;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
+};
+
+struct PushStatus {
+  bool active = false;
+  double heading_deg = 0.0;
+  double force_N = 0.0;
+  Eigen::Vector3d p_W_application = Eigen::Vector3d::Zero();
+};
+
+// The live state published by the loop thread (API.md *Snapshot*).
+struct Snapshot {
+  double time_s = 0.0;
+  bool paused = false;
+  double speed = 1.0;
+  std::string backend = "sim";
+  std::string profile = "ideal";
+  std::vector<BodyPose> bodies;
+  JointVector q_rad{};
+  Eigen::Vector3d p_W_com = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector2d> p_W_cop;
+  Eigen::Vector2d p_W_capture_point = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> support_polygon_W;
+  double lean_deg = 0.0;
+  std::array<double, kNumFsrs> fsr_N{};
+  FallControllerConfig controller_config;
+  FallStatus controller_status;
+  std::optional<PushStatus> push;
+  std::vector<ObjectSpec> objects;
+};
+
+}  // namespace safefall

@@ -1,0 +1,106 @@
+// One simulated NAO in its world with its fall controller, ticking together on the caller's
+// thread (no threads inside). Used by the live session loop (server/session), by headless trials
+// and by sweeps. Each Simulation owns its mjData; the mjModel for a given object set is shared.
+//
+// Tick: SimRobot::ReadSensors → controller → SimRobot::WriteCommand → mj_step × (control period /
+// physics step). Divergence (NaN, MuJoCo warnings) is detected, reported as an event and reset.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "server/sim/sim_types.h"
+
+namespace safefall {
+
+struct SimulationOptions {
+  std::string model_dir = SAFEFALL_MODEL_DIR;  // holds scene.xml + nao.xml
+  Profile profile;
+  FallControllerConfig controller;
+  std::vector<ObjectSpec> objects;
+};
+
+// Validation failure of a command, in the API's error vocabulary (API.md *Errors*).
+struct SimError {
+  std::string code;     // "bad_request" | "conflict" | ...
+  std::string message;  // names the field
+  std::string field;
+};
+
+class Simulation {
+ public:
+  // Returns nullptr and fills *error (MuJoCo's message) if the model fails to load.
+  static std::unique_ptr<Simulation> Create(const SimulationOptions& options, std::string* error);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Commands. Each validates first and changes nothing on error (returns false, fills *error).
+  [[nodiscard]] bool Reset(const std::string& pose, std::uint64_t seed, SimError* error);
+  [[nodiscard]] bool SetObjects(const std::vector<ObjectSpec>& objects, SimError* error);
+  [[nodiscard]] bool SetController(const FallControllerConfig& config, SimError* error);
+  [[nodiscard]] bool SetProfile(const Profile& profile, SimError* error);
+  // Starts a push now; returns its id (>0) or 0 on error.
+  [[nodiscard]] int Push(const PushSpec& push, SimError* error);
+
+  // Advances one control period. Returns false if the physics diverged (then it was reset).
+  bool StepControl();
+  double time_s() const;
+  double control_period_s() const;
+  double physics_timestep_s() const;
+
+  // Fills the live state (bodies, joints, CoM/CoP/capture point/support polygon, controller).
+  void FillSnapshot(Snapshot& out) const;
+  const FallControllerConfig& controller_config() const;
+  const std::vector<ObjectSpec>& objects() const;
+  const Profile& profile() const;
+  const std::string& pose() const;
+
+  // The trial of the latest push: in progress until `TrialFinished()`.
+  bool TrialActive() const;
+  bool TrialFinished() const;
+  // Moves the finished trial's result out (source "live"); empty optional if none is ready.
+  std::optional<TrialResult> TakeFinishedTrial();
+
+  // Called on the ticking thread for each event ("fall_detected", "action_started", "fallen",
+  // "sim_diverged", ...). Keep it cheap and non-blocking.
+  void SetEventSink(std::function<void(const TrialEvent&)> sink);
+
+  // Scene description for the viewer (API.md GET /api/v1/model) in plain structs.
+  struct GeomInfo {
+    std::string body;  // "world" for static geoms
+    std::string type;  // box | sphere | capsule | cylinder | plane
+    std::vector<double> size;
+    Eigen::Vector3d pos = Eigen::Vector3d::Zero();   // in the body frame
+    Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
+    Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1};
+  };
+  struct BodyInfo {
+    std::string name, parent;
+  };
+  struct JointInfo {
+    std::string name;
+    double lo_rad, hi_rad;
+  };
+  struct ModelInfo {
+    std::vector<BodyInfo> bodies;
+    std::vector<GeomInfo> geoms;
+    std::vector<JointInfo> joints;
+  };
+  ModelInfo DescribeModel() const;
+
+  struct Impl;
+
+ private:
+  explicit Simulation(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Runs one headless push trial to its end (free-running, deterministic for a given request).
+// Returns false and fills *error on invalid requests or model load failure.
+[[nodiscard]] bool RunTrial(const TrialRequest& request, const std::string& model_dir,
+                            TrialResult* result, SimError* error);
+
+}  // namespace safefall
