@@ -71,6 +71,12 @@ inline constexpr std::array<std::string_view, kNumFsrs> kFsrNames = {
 
 using JointVector = std::array<double, kNumJoints>;
 
+constexpr JointVector FilledJointVector(double value) {
+  JointVector v{};
+  for (double& x : v) x = value;
+  return v;
+}
+
 // One reading of every sensor a NAO has.
 struct SensorFrame {
   double time_s = 0.0;                    // backend clock
@@ -93,7 +99,7 @@ struct JointCommand {
   JointVector q_target_rad{};
   bool has_qdot_target = false;
   JointVector qdot_target_rad_s{};
-  JointVector stiffness{};  // 0 (limp) … 1 (full torque), NAOqi's meaning
+  JointVector stiffness = FilledJointVector(1.0);  // 0 (limp) … 1 (full torque), NAOqi's meaning
 };
 
 struct Capabilities {
