@@ -1,0 +1,33 @@
+<!--
+  Default NAO scene: the robot (nao.xml), a floor and lights. No objects by default: the
+  simulation adds obstacles at runtime by editing this MJCF before compiling (server/sim).
+-->
+<mujoco model="nao_scene">
+  <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler"/>
+  <!-- Contact/constraint buffers (MuJoCo 2.2.2 has no arena): room for the robot lying on the
+       floor among a few runtime-added objects. -->
+  <size njmax="1500" nconmax="300"/>
+  <visual>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
+    <global offwidth="1280" offheight="720"/>
+  </visual>
+
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.9" rgb2="0.1 0.15 0.25"
+             width="256" height="256"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.3 0.33 0.36" rgb2="0.22 0.25 0.28"
+             width="256" height="256" mark="edge" markrgb="0.5 0.5 0.5"/>
+    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.1"/>
+  </asset>
+
+  <include file="nao.xml"/>
+
+  <worldbody>
+    <light name="sun" pos="0 0 4" dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
+    <light name="spot" pos="1.5 -1.5 2.5" dir="-1 1 -1.5" diffuse="0.4 0.4 0.4"/>
+    <!-- Floor: friction 1.0 (MuJoCo combines by max, so the robot/floor pair uses 1.0). -->
+    <geom name="floor" type="plane" size="0 0 0.05" material="floor" friction="1 0.005 0.0001"
+          contype="1" conaffinity="1"/>
+    <!-- Runtime objects go here (added by the sim code). -->
+  </worldbody>
+</mujoco>
