@@ -1,0 +1,870 @@
+#include "server/api/json_codec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
+
+#include "controller/heading.h"
+
+namespace safefall {
+namespace {
+
+using nlohmann::json;
+const ValidationLimits& L = kValidationLimits;
+
+// Precision of encoded floats: positions 1 µm, angles 1e-6 rad, forces 1 mN. Rounding makes the
+// shortest-round-trip dump short ("0.123457" rather than 17 digits).
+// Values are scale factors: x is encoded as round(x * scale) / scale (exact decimal result).
+constexpr double kRoundFine = 1e6;
+constexpr double kRoundForce = 1e3;
+
+double Round(double x, double scale = kRoundFine) {
+  if (!std::isfinite(x)) return 0.0;  // never emit NaN/Inf (they are not JSON)
+  return std::round(x * scale) / scale;
+}
+
+json OptNumber(const std::optional<double>& x, double scale = kRoundFine) {
+  if (!x || !std::isfinite(*x)) return nullptr;
+  return Round(*x, scale);
+}
+
+std::string FormatNumber(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+// Where a value sits in the body: `field` is the error's field, `msg` the path in messages.
+struct Path {
+  std::string field;
+  std::string msg;
+  Path Child(const std::string& key) const {
+    return {field.empty() ? key : field + "." + key, msg.empty() ? key : msg + "." + key};
+  }
+  Path Index(std::size_t i) const {
+    const std::string s = "[" + std::to_string(i) + "]";
+    return {field + s, msg + s};
+  }
+  const std::string& Name() const { return msg; }
+};
+
+bool Fail(ApiError* error, const Path& path, std::string message,
+          const char* code = "bad_request") {
+  if (error) *error = ApiError{code, std::move(message), path.field};
+  return false;
+}
+
+bool RequireObject(const json& j, const Path& path, ApiError* error) {
+  if (j.is_object()) return true;
+  return Fail(
+      error, path,
+      (path.Name().empty() ? std::string("the body") : path.Name()) + " must be a JSON object");
+}
+
+bool RejectUnknown(const json& j, const Path& path, std::initializer_list<std::string_view> known,
+                   ApiError* error) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
+      return Fail(error, path.Child(it.key()), "unknown field " + path.Child(it.key()).Name());
+    }
+  }
+  return true;
+}
+
+// Reads a finite number in [lo, hi] (lo excluded when lo_open).
+bool ReadNumber(const json& j, const Path& path, double lo, double hi, double* out, ApiError* error,
+                bool lo_open = false) {
+  const std::string range =
+      std::string(lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
+  if (!j.is_number())
+    return Fail(error, path, path.Name() + " must be a finite number in " + range);
+  const double x = j.get<double>();
+  if (!std::isfinite(x) || x > hi || (lo_open ? x <= lo : x < lo)) {
+    return Fail(error, path, path.Name() + " must be a finite number in " + range);
+  }
+  *out = x;
+  return true;
+}
+
+bool ReadInteger(const json& j, const Path& path, double lo, double hi, std::int64_t* out,
+                 ApiError* error) {
+  const std::string msg =
+      path.Name() + " must be an integer in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
+  if (!j.is_number_integer()) return Fail(error, path, msg);
+  double x;
+  std::int64_t v;
+  if (j.is_number_unsigned()) {
+    const std::uint64_t u = j.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(INT64_MAX)) return Fail(error, path, msg);
+    v = static_cast<std::int64_t>(u);
+  } else {
+    v = j.get<std::int64_t>();
+  }
+  x = static_cast<double>(v);
+  if (x < lo || x > hi) return Fail(error, path, msg);
+  *out = v;
+  return true;
+}
+
+bool ReadBool(const json& j, const Path& path, bool* out, ApiError* error) {
+  if (!j.is_boolean()) return Fail(error, path, path.Name() + " must be a boolean");
+  *out = j.get<bool>();
+  return true;
+}
+
+template <typename Range>
+std::string OneOf(const Range& names) {
+  std::string s;
+  for (const auto& n : names) {
+    if (!s.empty()) s += ", ";
+    s += "\"" + std::string(n) + "\"";
+  }
+  return s;
+}
+
+bool ReadEnum(const json& j, const Path& path, std::initializer_list<std::string_view> names,
+              std::string* out, ApiError* error) {
+  if (j.is_string()) {
+    const std::string& s = j.get_ref<const std::string&>();
+    if (std::find(names.begin(), names.end(), s) != names.end()) {
+      *out = s;
+      return true;
+    }
+  }
+  return Fail(error, path, path.Name() + " must be one of " + OneOf(names));
+}
+
+// A name: 1..max_name_length characters of [A-Za-z0-9_-].
+bool ReadName(const json& j, const Path& path, std::string* out, ApiError* error) {
+  const std::string msg = path.Name() + " must be a string of 1 to " +
+                          std::to_string(L.max_name_length) + " characters [A-Za-z0-9_-]";
+  if (!j.is_string()) return Fail(error, path, msg);
+  const std::string& s = j.get_ref<const std::string&>();
+  if (s.empty() || s.size() > L.max_name_length) return Fail(error, path, msg);
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return Fail(error, path, msg);
+  }
+  *out = s;
+  return true;
+}
+
+const json* Find(const json& j, const char* key) {
+  auto it = j.find(key);
+  return it == j.end() ? nullptr : &*it;
+}
+
+bool Missing(const Path& path, ApiError* error) {
+  return Fail(error, path, path.Name() + " is required");
+}
+
+bool ParsePushAt(const json& j, const Path& path, PushSpec* out, ApiError* error) {
+  if (!RequireObject(j, path, error)) return false;
+  if (!RejectUnknown(
+          j, path,
+          {"heading_deg", "force_N", "duration_s", "body", "height_m", "release_on_trigger"},
+          error)) {
+    return false;
+  }
+  PushSpec p;
+  const json* v;
+  if (!(v = Find(j, "heading_deg"))) return Missing(path.Child("heading_deg"), error);
+  if (!ReadNumber(*v, path.Child("heading_deg"), -L.max_abs_heading_deg, L.max_abs_heading_deg,
+                  &p.heading_deg, error)) {
+    return false;
+  }
+  if (!(v = Find(j, "force_N"))) return Missing(path.Child("force_N"), error);
+  if (!ReadNumber(*v, path.Child("force_N"), 0.0, L.max_force_N, &p.force_N, error)) return false;
+  if (!(v = Find(j, "duration_s"))) return Missing(path.Child("duration_s"), error);
+  if (!ReadNumber(*v, path.Child("duration_s"), 0.0, L.max_push_duration_s, &p.duration_s, error)) {
+    return false;
+  }
+  if ((v = Find(j, "body")) && !ReadName(*v, path.Child("body"), &p.body, error)) return false;
+  if ((v = Find(j, "height_m"))) {
+    double h;
+    if (!ReadNumber(*v, path.Child("height_m"), L.min_push_height_m, L.max_push_height_m, &h, error,
+                    /*lo_open=*/true)) {
+      return false;
+    }
+    p.height_m = h;
+  }
+  if ((v = Find(j, "release_on_trigger")) &&
+      !ReadBool(*v, path.Child("release_on_trigger"), &p.release_on_trigger, error)) {
+    return false;
+  }
+  *out = std::move(p);
+  return true;
+}
+
+bool ParseControllerPatchAt(const json& j, const Path& path, ControllerPatch* out,
+                            ApiError* error) {
+  if (!RequireObject(j, path, error)) return false;
+  if (!RejectUnknown(j, path,
+                     {"enabled", "support_action", "inertia_shaping", "target_heading_deg",
+                      "trigger_lean_deg"},
+                     error)) {
+    return false;
+  }
+  ControllerPatch p;
+  const json* v;
+  if ((v = Find(j, "enabled"))) {
+    bool b;
+    if (!ReadBool(*v, path.Child("enabled"), &b, error)) return false;
+    p.enabled = b;
+  }
+  if ((v = Find(j, "support_action"))) {
+    std::string name;
+    if (!ReadEnum(*v, path.Child("support_action"),
+                  {"none", "lift_left", "lift_right", "step_left", "step_right", "auto"}, &name,
+                  error)) {
+      return false;
+    }
+    SupportAction a;
+    if (!SupportActionFromName(name, a)) return false;  // unreachable: names listed above
+    p.support_action = a;
+  }
+  if ((v = Find(j, "inertia_shaping"))) {
+    bool b;
+    if (!ReadBool(*v, path.Child("inertia_shaping"), &b, error)) return false;
+    p.inertia_shaping = b;
+  }
+  if ((v = Find(j, "target_heading_deg"))) {
+    if (v->is_null()) {
+      p.target_heading_deg = std::optional<double>();
+    } else {
+      double h;
+      if (!v->is_number()) {
+        return Fail(error, path.Child("target_heading_deg"),
+                    path.Child("target_heading_deg").Name() +
+                        " must be null or a finite number in [-180, 180]");
+      }
+      if (!ReadNumber(*v, path.Child("target_heading_deg"), -L.max_abs_heading_deg,
+                      L.max_abs_heading_deg, &h, error)) {
+        return false;
+      }
+      p.target_heading_deg = std::optional<double>(h);
+    }
+  }
+  if ((v = Find(j, "trigger_lean_deg"))) {
+    double d;
+    if (!ReadNumber(*v, path.Child("trigger_lean_deg"), L.min_trigger_lean_deg,
+                    L.max_trigger_lean_deg, &d, error)) {
+      return false;
+    }
+    p.trigger_lean_deg = d;
+  }
+  *out = p;
+  return true;
+}
+
+bool ParseObjectListAt(const json& j, const Path& path, std::vector<ObjectSpec>* out,
+                       ApiError* error) {
+  if (!j.is_array() || j.size() > L.max_objects) {
+    return Fail(
+        error, path,
+        path.Name() + " must be an array of at most " + std::to_string(L.max_objects) + " objects");
+  }
+  std::vector<ObjectSpec> objects;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const json& o = j[i];
+    const Path p = path.Index(i);
+    if (!RequireObject(o, p, error)) return false;
+    if (!RejectUnknown(o, p, {"name", "x_m", "y_m", "radius_m", "height_m", "weight"}, error)) {
+      return false;
+    }
+    ObjectSpec spec;
+    const json* v;
+    if (!(v = Find(o, "name"))) return Missing(p.Child("name"), error);
+    if (!ReadName(*v, p.Child("name"), &spec.name, error)) return false;
+    if (!names.insert(spec.name).second) {
+      return Fail(error, p.Child("name"),
+                  p.Child("name").Name() + " \"" + spec.name + "\" is used by another object");
+    }
+    if (!(v = Find(o, "x_m"))) return Missing(p.Child("x_m"), error);
+    if (!ReadNumber(*v, p.Child("x_m"), -L.max_abs_object_xy_m, L.max_abs_object_xy_m, &spec.x_m,
+                    error)) {
+      return false;
+    }
+    if (!(v = Find(o, "y_m"))) return Missing(p.Child("y_m"), error);
+    if (!ReadNumber(*v, p.Child("y_m"), -L.max_abs_object_xy_m, L.max_abs_object_xy_m, &spec.y_m,
+                    error)) {
+      return false;
+    }
+    if (!(v = Find(o, "radius_m"))) return Missing(p.Child("radius_m"), error);
+    if (!ReadNumber(*v, p.Child("radius_m"), L.min_object_radius_m, L.max_object_radius_m,
+                    &spec.radius_m, error)) {
+      return false;
+    }
+    if ((v = Find(o, "height_m")) && !ReadNumber(*v, p.Child("height_m"), L.min_object_height_m,
+                                                 L.max_object_height_m, &spec.height_m, error)) {
+      return false;
+    }
+    if ((v = Find(o, "weight")) &&
+        !ReadNumber(*v, p.Child("weight"), 0.0, L.max_object_weight, &spec.weight, error)) {
+      return false;
+    }
+    objects.push_back(std::move(spec));
+  }
+  *out = std::move(objects);
+  return true;
+}
+
+bool ParseProfileAt(const json& j, const Path& path, Profile* out, ApiError* error) {
+  if (!RequireObject(j, path, error)) return false;
+  if (!RejectUnknown(j, path,
+                     {"profile", "control_period_s", "command_latency_s", "joint_velocities",
+                      "ground_truth_pose", "has_yaw", "joint_angle_noise_rad",
+                      "imu_angle_noise_rad", "yaw_drift_rad_s", "fsr_noise_N", "torque_scale"},
+                     error)) {
+    return false;
+  }
+  const json* v;
+  std::string name;
+  if (!(v = Find(j, "profile"))) return Missing(path.Child("profile"), error);
+  if (!ReadEnum(*v, path.Child("profile"), {"ideal", "nao_hardware"}, &name, error)) return false;
+  Profile p;
+  if (!Profile::FromName(name, p)) return false;  // unreachable: names listed above
+  struct NumberField {
+    const char* key;
+    double lo, hi;
+    double* dst;
+  };
+  const NumberField numbers[] = {
+      {"control_period_s", L.min_control_period_s, L.max_control_period_s, &p.control_period_s},
+      {"command_latency_s", 0.0, L.max_command_latency_s, &p.command_latency_s},
+      {"joint_angle_noise_rad", 0.0, L.max_angle_noise_rad, &p.joint_angle_noise_rad},
+      {"imu_angle_noise_rad", 0.0, L.max_angle_noise_rad, &p.imu_angle_noise_rad},
+      {"yaw_drift_rad_s", 0.0, L.max_yaw_drift_rad_s, &p.yaw_drift_rad_s},
+      {"fsr_noise_N", 0.0, L.max_fsr_noise_N, &p.fsr_noise_N},
+      {"torque_scale", L.min_torque_scale, L.max_torque_scale, &p.torque_scale},
+  };
+  for (const NumberField& f : numbers) {
+    if ((v = Find(j, f.key)) && !ReadNumber(*v, path.Child(f.key), f.lo, f.hi, f.dst, error)) {
+      return false;
+    }
+  }
+  struct BoolField {
+    const char* key;
+    bool* dst;
+  };
+  const BoolField bools[] = {{"joint_velocities", &p.joint_velocities},
+                             {"ground_truth_pose", &p.ground_truth_pose},
+                             {"has_yaw", &p.has_yaw}};
+  for (const BoolField& f : bools) {
+    if ((v = Find(j, f.key)) && !ReadBool(*v, path.Child(f.key), f.dst, error)) return false;
+  }
+  *out = std::move(p);
+  return true;
+}
+
+bool ReadSeed(const json& j, const Path& path, std::uint64_t* out, ApiError* error) {
+  std::int64_t s;
+  if (!ReadInteger(j, path, 0, L.max_seed, &s, error)) return false;
+  *out = static_cast<std::uint64_t>(s);
+  return true;
+}
+
+// Largest nesting depth of a JSON text, scanning outside strings (a guard before parsing).
+int NestingDepth(std::string_view text) {
+  int depth = 0, max_depth = 0;
+  bool in_string = false, escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      max_depth = std::max(max_depth, ++depth);
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return max_depth;
+}
+
+json Vec2(const Eigen::Vector2d& v) { return json::array({Round(v.x()), Round(v.y())}); }
+json Vec3(const Eigen::Vector3d& v) {
+  return json::array({Round(v.x()), Round(v.y()), Round(v.z())});
+}
+json Polygon(const std::vector<Eigen::Vector2d>& polygon) {
+  json a = json::array();
+  for (const auto& p : polygon) a.push_back(Vec2(p));
+  return a;
+}
+
+}  // namespace
+
+// ---- Parsing -----------------------------------------------------------------------------
+
+bool ParseJsonBody(std::string_view text, nlohmann::json* out, ApiError* error) {
+  const Path root;
+  if (NestingDepth(text) > L.max_json_depth) {
+    return Fail(error, root,
+                "the body nests deeper than " + std::to_string(L.max_json_depth) + " levels");
+  }
+  // Detects duplicate keys: one key set per open object.
+  std::vector<std::set<std::string>> keys;
+  bool duplicate = false;
+  std::string duplicate_key;
+  const json::parser_callback_t callback = [&](int /*depth*/, json::parse_event_t event,
+                                               json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        keys.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+        if (!keys.empty()) keys.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!keys.empty() && !keys.back().insert(parsed.get<std::string>()).second) {
+          if (!duplicate) duplicate_key = parsed.get<std::string>();
+          duplicate = true;
+        }
+        break;
+      default:
+        break;
+    }
+    return true;
+  };
+  json j;
+  try {
+    j = json::parse(text.begin(), text.end(), callback, /*allow_exceptions=*/true,
+                    /*ignore_comments=*/false);
+  } catch (const json::exception& e) {  // parse_error, number overflow (out_of_range)
+    return Fail(error, root, std::string("malformed JSON: ") + e.what());
+  }
+  if (duplicate) {
+    return Fail(error, Path{duplicate_key, duplicate_key}, "duplicate field " + duplicate_key);
+  }
+  if (!j.is_object()) return Fail(error, root, "the body must be a JSON object");
+  *out = std::move(j);
+  return true;
+}
+
+bool ParseReset(const nlohmann::json& body, ResetRequest* out, ApiError* error) {
+  const Path root;
+  if (!RequireObject(body, root, error)) return false;
+  if (!RejectUnknown(body, root, {"pose", "seed"}, error)) return false;
+  ResetRequest r;
+  const json* v;
+  if (!(v = Find(body, "pose"))) return Missing(root.Child("pose"), error);
+  if (!ReadEnum(*v, root.Child("pose"), {kPoseNames[0], kPoseNames[1], kPoseNames[2]}, &r.pose,
+                error)) {
+    return false;
+  }
+  if ((v = Find(body, "seed"))) {
+    std::uint64_t s;
+    if (!ReadSeed(*v, root.Child("seed"), &s, error)) return false;
+    r.seed = s;
+  }
+  *out = std::move(r);
+  return true;
+}
+
+bool ParsePush(const nlohmann::json& body, PushSpec* out, ApiError* error) {
+  // Fields are named as in the body ("force_N"), messages as in the API ("push.force_N").
+  if (!body.is_object()) return Fail(error, Path{}, "the push body must be a JSON object");
+  ApiError e;
+  PushSpec p;
+  if (!ParsePushAt(body, Path{"", "push"}, &p, &e)) {
+    // Path{"", "push"}.Child(k) yields field "k", message "push.k".
+    if (error) *error = e;
+    return false;
+  }
+  *out = std::move(p);
+  return true;
+}
+
+bool ParseControllerPatch(const nlohmann::json& body, ControllerPatch* out, ApiError* error) {
+  return ParseControllerPatchAt(body, Path{}, out, error);
+}
+
+FallControllerConfig ApplyControllerPatch(const ControllerPatch& patch, FallControllerConfig base) {
+  if (patch.enabled) base.enabled = *patch.enabled;
+  if (patch.support_action) base.support_action = *patch.support_action;
+  if (patch.inertia_shaping) base.inertia_shaping = *patch.inertia_shaping;
+  if (patch.target_heading_deg) base.target_heading_deg = *patch.target_heading_deg;
+  if (patch.trigger_lean_deg) base.trigger_lean_deg = *patch.trigger_lean_deg;
+  return base;
+}
+
+bool ParseControllerConfig(const nlohmann::json& body, const FallControllerConfig& base,
+                           FallControllerConfig* out, ApiError* error) {
+  ControllerPatch patch;
+  if (!ParseControllerPatch(body, &patch, error)) return false;
+  *out = ApplyControllerPatch(patch, base);
+  return true;
+}
+
+bool ParseObjects(const nlohmann::json& body, std::vector<ObjectSpec>* out, ApiError* error) {
+  const Path root;
+  if (!RequireObject(body, root, error)) return false;
+  if (!RejectUnknown(body, root, {"objects"}, error)) return false;
+  const json* v = Find(body, "objects");
+  if (!v) return Missing(root.Child("objects"), error);
+  return ParseObjectListAt(*v, root.Child("objects"), out, error);
+}
+
+bool ParseSimCommand(const nlohmann::json& body, SimCommand* out, ApiError* error) {
+  const Path root;
+  if (!RequireObject(body, root, error)) return false;
+  if (!RejectUnknown(body, root, {"action", "steps", "speed"}, error)) return false;
+  SimCommand c;
+  std::string action;
+  const json* v;
+  if (!(v = Find(body, "action"))) return Missing(root.Child("action"), error);
+  if (!ReadEnum(*v, root.Child("action"), {"pause", "resume", "step", "set_speed"}, &action,
+                error)) {
+    return false;
+  }
+  c.action = action == "pause"    ? SimCommand::Action::kPause
+             : action == "resume" ? SimCommand::Action::kResume
+             : action == "step"   ? SimCommand::Action::kStep
+                                  : SimCommand::Action::kSetSpeed;
+  if ((v = Find(body, "steps"))) {
+    if (c.action != SimCommand::Action::kStep) {
+      return Fail(error, root.Child("steps"), "steps is only allowed with action \"step\"");
+    }
+    std::int64_t steps;
+    if (!ReadInteger(*v, root.Child("steps"), 1, L.max_step_count, &steps, error)) return false;
+    c.steps = static_cast<int>(steps);
+  }
+  v = Find(body, "speed");
+  if (c.action == SimCommand::Action::kSetSpeed) {
+    if (!v) return Fail(error, root.Child("speed"), "speed is required with action \"set_speed\"");
+    if (!ReadNumber(*v, root.Child("speed"), L.min_speed, L.max_speed, &c.speed, error)) {
+      return false;
+    }
+  } else if (v) {
+    return Fail(error, root.Child("speed"), "speed is only allowed with action \"set_speed\"");
+  }
+  *out = c;
+  return true;
+}
+
+bool ParseProfile(const nlohmann::json& body, Profile* out, ApiError* error) {
+  return ParseProfileAt(body, Path{}, out, error);
+}
+
+bool ParseTrialRequest(const nlohmann::json& body, const TrialRequest& defaults, TrialRequest* out,
+                       ApiError* error) {
+  const Path root;
+  if (!RequireObject(body, root, error)) return false;
+  if (!RejectUnknown(body, root,
+                     {"pose", "push", "controller", "objects", "profile", "seed", "max_time_s",
+                      "push_delay_s"},
+                     error)) {
+    return false;
+  }
+  TrialRequest r = defaults;
+  const json* v;
+  if ((v = Find(body, "pose")) &&
+      !ReadEnum(*v, root.Child("pose"), {kPoseNames[0], kPoseNames[1], kPoseNames[2]}, &r.pose,
+                error)) {
+    return false;
+  }
+  if (!(v = Find(body, "push"))) return Missing(root.Child("push"), error);
+  if (!ParsePushAt(*v, root.Child("push"), &r.push, error)) return false;
+  if ((v = Find(body, "controller"))) {
+    ControllerPatch patch;
+    if (!ParseControllerPatchAt(*v, root.Child("controller"), &patch, error)) return false;
+    r.controller = ApplyControllerPatch(patch, defaults.controller);
+  }
+  if ((v = Find(body, "objects")) &&
+      !ParseObjectListAt(*v, root.Child("objects"), &r.objects, error)) {
+    return false;
+  }
+  if ((v = Find(body, "profile"))) {
+    if (v->is_string()) {
+      std::string name;
+      if (!ReadEnum(*v, root.Child("profile"), {"ideal", "nao_hardware"}, &name, error)) {
+        return false;
+      }
+      if (!Profile::FromName(name, r.profile)) return false;  // unreachable
+    } else if (v->is_object()) {
+      if (!ParseProfileAt(*v, root.Child("profile"), &r.profile, error)) return false;
+    } else {
+      return Fail(error, root.Child("profile"),
+                  "profile must be \"ideal\", \"nao_hardware\" or a profile object");
+    }
+  }
+  if ((v = Find(body, "seed")) && !ReadSeed(*v, root.Child("seed"), &r.seed, error)) return false;
+  if ((v = Find(body, "max_time_s")) &&
+      !ReadNumber(*v, root.Child("max_time_s"), L.min_trial_time_s, L.max_trial_time_s,
+                  &r.max_time_s, error)) {
+    return false;
+  }
+  if ((v = Find(body, "push_delay_s")) && !ReadNumber(*v, root.Child("push_delay_s"), 0.0,
+                                                      L.max_push_delay_s, &r.push_delay_s, error)) {
+    return false;
+  }
+  *out = std::move(r);
+  return true;
+}
+
+bool ParseSubscribe(const nlohmann::json& body, double* rate_hz, ApiError* error) {
+  const Path root;
+  if (!RequireObject(body, root, error)) return false;
+  if (!RejectUnknown(body, root, {"rate_hz"}, error)) return false;
+  const json* v = Find(body, "rate_hz");
+  if (!v) return Missing(root.Child("rate_hz"), error);
+  if (v->is_number() && v->get<double>() == 0.0) {
+    *rate_hz = 0.0;
+    return true;
+  }
+  return ReadNumber(*v, root.Child("rate_hz"), L.min_rate_hz, L.max_rate_hz, rate_hz, error);
+}
+
+bool ParseWsMessage(std::string_view text, WsRequest* out, ApiError* error) {
+  json j;
+  out->id.reset();
+  if (!ParseJsonBody(text, &j, error)) return false;
+  const Path root;
+  if (const json* id = Find(j, "id")) {
+    std::int64_t v;
+    if (!id->is_null()) {
+      if (!ReadInteger(*id, root.Child("id"), -9007199254740991.0, 9007199254740991.0, &v, error)) {
+        return false;
+      }
+      out->id = v;
+    }
+    j.erase("id");
+  }
+  const json* op = Find(j, "op");
+  if (!op) return Missing(root.Child("op"), error);
+  std::string name;
+  if (!ReadEnum(
+          *op, root.Child("op"),
+          {kWsOps[0], kWsOps[1], kWsOps[2], kWsOps[3], kWsOps[4], kWsOps[5], kWsOps[6], kWsOps[7]},
+          &name, error)) {
+    return false;
+  }
+  j.erase("op");
+  out->op = std::move(name);
+  out->body = std::move(j);
+  return true;
+}
+
+// ---- Encoding ----------------------------------------------------------------------------
+
+nlohmann::json ToJson(const FallControllerConfig& config) {
+  return json{{"enabled", config.enabled},
+              {"support_action", std::string(SupportActionName(config.support_action))},
+              {"inertia_shaping", config.inertia_shaping},
+              {"target_heading_deg", OptNumber(config.target_heading_deg)},
+              {"trigger_lean_deg", Round(config.trigger_lean_deg)}};
+}
+
+nlohmann::json ToJson(const ObjectSpec& o) {
+  return json{{"name", o.name},
+              {"x_m", Round(o.x_m)},
+              {"y_m", Round(o.y_m)},
+              {"radius_m", Round(o.radius_m)},
+              {"height_m", Round(o.height_m)},
+              {"weight", Round(o.weight)}};
+}
+
+nlohmann::json ObjectsToJson(const std::vector<ObjectSpec>& objects) {
+  json a = json::array();
+  for (const auto& o : objects) a.push_back(ToJson(o));
+  return json{{"objects", std::move(a)}};
+}
+
+nlohmann::json ToJson(const Profile& p) {
+  return json{{"profile", p.name},
+              {"control_period_s", p.control_period_s},
+              {"command_latency_s", p.command_latency_s},
+              {"joint_velocities", p.joint_velocities},
+              {"ground_truth_pose", p.ground_truth_pose},
+              {"has_yaw", p.has_yaw},
+              {"joint_angle_noise_rad", p.joint_angle_noise_rad},
+              {"imu_angle_noise_rad", p.imu_angle_noise_rad},
+              {"yaw_drift_rad_s", p.yaw_drift_rad_s},
+              {"fsr_noise_N", p.fsr_noise_N},
+              {"torque_scale", p.torque_scale}};
+}
+
+nlohmann::json ToJson(const PushSpec& p) {
+  json j{{"heading_deg", p.heading_deg},
+         {"force_N", p.force_N},
+         {"duration_s", p.duration_s},
+         {"body", p.body},
+         {"release_on_trigger", p.release_on_trigger}};
+  if (p.height_m) j["height_m"] = *p.height_m;
+  return j;
+}
+
+nlohmann::json ToJson(const SimStatus& s) {
+  return json{{"paused", s.paused}, {"speed", s.speed}, {"time_s", Round(s.time_s)}};
+}
+
+nlohmann::json ToJson(const TrialRequest& r) {
+  json objects = ObjectsToJson(r.objects)["objects"];
+  json controller = ToJson(r.controller);
+  return json{{"pose", r.pose},
+              {"push", ToJson(r.push)},
+              {"controller", std::move(controller)},
+              {"objects", std::move(objects)},
+              {"profile", ToJson(r.profile)},
+              {"seed", r.seed},
+              {"max_time_s", r.max_time_s},
+              {"push_delay_s", r.push_delay_s}};
+}
+
+nlohmann::json ToJson(const Snapshot& s) {
+  json bodies = json::array();
+  for (const BodyPose& b : s.bodies) {
+    bodies.push_back(json{{"name", b.name},
+                          {"pos", Vec3(b.pos)},
+                          {"quat", json::array({Round(b.quat_wxyz[0]), Round(b.quat_wxyz[1]),
+                                                Round(b.quat_wxyz[2]), Round(b.quat_wxyz[3])})}});
+  }
+  json joints = json::object();
+  for (int i = 0; i < kNumJoints; ++i) joints[std::string(kJointNames[i])] = Round(s.q_rad[i]);
+  json fsr = json::object();
+  for (int i = 0; i < kNumFsrs; ++i)
+    fsr[std::string(kFsrNames[i])] = Round(s.fsr_N[i], kRoundForce);
+  const FallControllerConfig& c = s.controller_config;
+  const FallStatus& st = s.controller_status;
+  json controller{{"phase", std::string(FallPhaseName(st.phase))},
+                  {"enabled", c.enabled},
+                  {"support_action", std::string(SupportActionName(c.support_action))},
+                  {"action_used", std::string(SupportActionName(st.action_used))},
+                  {"inertia_shaping", c.inertia_shaping},
+                  {"predicted_heading_deg", OptNumber(st.predicted_heading_deg)},
+                  {"default_heading_deg", OptNumber(st.default_heading_deg)},
+                  {"target_heading_deg", OptNumber(c.target_heading_deg)},
+                  {"time_to_fall_s", OptNumber(st.time_to_fall_s)},
+                  {"trigger_time_s", OptNumber(st.trigger_time_s)},
+                  {"trigger_lean_deg", Round(c.trigger_lean_deg)}};
+  json push = nullptr;
+  if (s.push) {
+    push = json{{"active", s.push->active},
+                {"heading_deg", Round(s.push->heading_deg)},
+                {"force_N", Round(s.push->force_N, kRoundForce)},
+                {"p_W_application", Vec3(s.push->p_W_application)}};
+  }
+  return json{{"time_s", Round(s.time_s)},
+              {"paused", s.paused},
+              {"speed", s.speed},
+              {"backend", s.backend},
+              {"profile", s.profile},
+              {"bodies", std::move(bodies)},
+              {"joints", std::move(joints)},
+              {"com", Vec3(s.p_W_com)},
+              {"cop", s.p_W_cop ? Vec2(*s.p_W_cop) : json(nullptr)},
+              {"capture_point", Vec2(s.p_W_capture_point)},
+              {"support_polygon", Polygon(s.support_polygon_W)},
+              {"lean_deg", Round(s.lean_deg)},
+              {"fsr_N", std::move(fsr)},
+              {"controller", std::move(controller)},
+              {"push", std::move(push)},
+              {"objects", ObjectsToJson(s.objects)["objects"]}};
+}
+
+nlohmann::json TrialSummaryToJson(const TrialResult& r) {
+  json events = json::array();
+  for (const TrialEvent& e : r.events) {
+    json ev{{"t", Round(e.t_s)}, {"event", e.event}};
+    if (!e.detail.empty()) ev["detail"] = e.detail;
+    events.push_back(std::move(ev));
+  }
+  return json{{"id", r.id},
+              {"source", r.source},
+              {"fell", r.fell},
+              {"diverged", r.diverged},
+              {"fall_heading_deg", OptNumber(r.fall_heading_deg)},
+              {"predicted_heading_deg", OptNumber(r.predicted_heading_deg)},
+              {"default_heading_deg", OptNumber(r.default_heading_deg)},
+              {"time_to_fall_s", OptNumber(r.time_to_fall_s)},
+              {"support_action_used", r.support_action_used},
+              {"inertia_shaping", r.inertia_shaping},
+              {"objects_hit", r.objects_hit},
+              {"trigger_time_s", OptNumber(r.trigger_time_s)},
+              {"fall_end_time_s", OptNumber(r.fall_end_time_s)},
+              {"events", std::move(events)}};
+}
+
+nlohmann::json ToJson(const TrialResult& r) {
+  json j = TrialSummaryToJson(r);
+  json com_track = json::array();
+  json track = json::array();
+  for (const TrackSample& s : r.com_track) {
+    com_track.push_back(json::array(
+        {Round(s.t_s), Round(s.p_W_com.x()), Round(s.p_W_com.y()), Round(s.p_W_com.z())}));
+    track.push_back(json{{"t", Round(s.t_s)},
+                         {"cop", s.p_W_cop ? Vec2(*s.p_W_cop) : json(nullptr)},
+                         {"capture_point", Vec2(s.p_W_capture_point)},
+                         {"support_polygon", Polygon(s.support_polygon_W)},
+                         {"lean_deg", Round(s.lean_rad * kDegPerRad)}});
+  }
+  j["com_track"] = std::move(com_track);
+  j["track"] = std::move(track);
+  j["request"] = ToJson(r.request);
+  return j;
+}
+
+nlohmann::json ToJson(const Simulation::ModelInfo& m, const std::vector<ObjectSpec>& objects) {
+  json bodies = json::array();
+  for (const auto& b : m.bodies) bodies.push_back(json{{"name", b.name}, {"parent", b.parent}});
+  json geoms = json::array();
+  for (const auto& g : m.geoms) {
+    json size = json::array();
+    for (double x : g.size) size.push_back(Round(x));
+    geoms.push_back(json{{"body", g.body},
+                         {"type", g.type},
+                         {"size", std::move(size)},
+                         {"pos", Vec3(g.pos)},
+                         {"quat", json::array({Round(g.quat_wxyz[0]), Round(g.quat_wxyz[1]),
+                                               Round(g.quat_wxyz[2]), Round(g.quat_wxyz[3])})},
+                         {"rgba", json::array({Round(g.rgba[0]), Round(g.rgba[1]), Round(g.rgba[2]),
+                                               Round(g.rgba[3])})}});
+  }
+  json joints = json::array();
+  for (const auto& jt : m.joints) {
+    joints.push_back(
+        json{{"name", jt.name}, {"range_rad", json::array({Round(jt.lo_rad), Round(jt.hi_rad)})}});
+  }
+  return json{{"bodies", std::move(bodies)},
+              {"geoms", std::move(geoms)},
+              {"joints", std::move(joints)},
+              {"objects", ObjectsToJson(objects)["objects"]}};
+}
+
+nlohmann::json ErrorJson(const ApiError& e) {
+  return json{{"code", e.code.empty() ? "internal" : e.code},
+              {"message", e.message},
+              {"field", e.field.empty() ? json(nullptr) : json(e.field)}};
+}
+
+std::string ErrorBody(const ApiError& e) { return DumpJson(json{{"error", ErrorJson(e)}}); }
+
+int HttpStatusForError(std::string_view code) {
+  if (code == "bad_request") return 400;
+  if (code == "unauthorized") return 401;
+  if (code == "forbidden") return 403;
+  if (code == "not_found") return 404;
+  if (code == "method_not_allowed") return 405;
+  if (code == "conflict") return 409;
+  if (code == "payload_too_large") return 413;
+  if (code == "backend_unavailable") return 503;
+  return 500;
+}
+
+std::string DumpJson(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace safefall
