@@ -308,6 +308,44 @@ TEST_F(NaoModel, HipYawPitchCouplingHoldsUnderLoad) {
   ExpectNoWarnings(data_.get());
 }
 
+// The right side is the mirror image of the left (y → −y): pitch angles equal, roll and yaw
+// angles negated, HipYawPitch equal (its mirrored axis is the right joint's axis). Catches
+// wrong axis signs, offsets and CoMs on one side.
+TEST_F(NaoModel, RightSideMirrorsLeftSide) {
+  const char* const pairs[][2] = {{"LShoulderPitch", "RShoulderPitch"},
+                                  {"LShoulderRoll", "RShoulderRoll"},
+                                  {"LElbowYaw", "RElbowYaw"},
+                                  {"LElbowRoll", "RElbowRoll"},
+                                  {"LWristYaw", "RWristYaw"},
+                                  {"LHipYawPitch", "RHipYawPitch"},
+                                  {"LHipRoll", "RHipRoll"},
+                                  {"LHipPitch", "RHipPitch"},
+                                  {"LKneePitch", "RKneePitch"},
+                                  {"LAnklePitch", "RAnklePitch"},
+                                  {"LAnkleRoll", "RAnkleRoll"}};
+  const double left_pose[] = {0.7, 0.5, -0.9, -0.8, 0.6, -0.4, 0.3, -0.6, 1.1, -0.5, 0.2};
+  for (std::size_t i = 0; i < std::size(pairs); ++i) {
+    const std::string left = pairs[i][0];
+    const bool negate = left.find("Roll") != std::string::npos ||
+                        (left.find("Yaw") != std::string::npos && left != "LHipYawPitch");
+    Qpos(left) = left_pose[i];
+    Qpos(pairs[i][1]) = negate ? -left_pose[i] : left_pose[i];
+  }
+  mj_forward(model_.get(), data_.get());
+  const char* const bodies[][2] = {{"LShoulder", "RShoulder"},     {"LElbow", "RElbow"},
+                                   {"l_wrist", "r_wrist"},         {"LPelvis", "RPelvis"},
+                                   {"LThigh", "RThigh"},           {"LTibia", "RTibia"},
+                                   {"LAnklePitch", "RAnklePitch"}, {"l_ankle", "r_ankle"}};
+  const Eigen::Vector3d mirror(1, -1, 1);
+  for (const auto& b : bodies) {
+    const int l = Id(mjOBJ_BODY, b[0]), r = Id(mjOBJ_BODY, b[1]);
+    const Eigen::Map<const Eigen::Vector3d> pl(data_->xpos + 3 * l), pr(data_->xpos + 3 * r);
+    EXPECT_LT((pl.cwiseProduct(mirror) - pr).norm(), 1e-5) << b[0];  // axes given to 1e-6
+    const Eigen::Map<const Eigen::Vector3d> cl(data_->xipos + 3 * l), cr(data_->xipos + 3 * r);
+    EXPECT_LT((cl.cwiseProduct(mirror) - cr).norm(), 1e-5) << b[0] << " CoM";
+  }
+}
+
 // A hard push makes the robot fall: no MuJoCo warning (contact/constraint buffers, NaNs) and the
 // body ends on the floor, not through it.
 TEST_F(NaoModel, FallsWithoutWarnings) {
