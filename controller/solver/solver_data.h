@@ -1,0 +1,67 @@
+// SolverData: the preallocated per-tick scratch of the solver (STYLE 1, 9), the Data half of
+// the Model/Data split. Created once per RobotModel (allocates here, never afterwards); every
+// algorithm takes (const RobotModel&, SolverData&, inputs).
+//
+// Reads:   nothing by itself. Written by UpdateKinematics (kinematics.h), read by every other
+//          solver function. Holds its OWN mjData, used only as a kinematics library
+//          (mj_kinematics); it never steps physics and never sees the world's data (DESIGN §2).
+//
+// All fields are in the torso frame T (the torso is placed at the origin with identity
+// orientation in the private mjData); world quantities are obtained by the rigid transform of a
+// BasePose (kinematics.h). Fields are valid after UpdateKinematics until the next call.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "controller/robot_interface.h"
+#include "controller/solver/robot_model.h"
+
+struct mjData_;
+
+namespace safefall {
+
+class SolverData {
+ public:
+  explicit SolverData(const RobotModel& model);
+  ~SolverData();
+  SolverData(const SolverData&) = delete;
+  SolverData& operator=(const SolverData&) = delete;
+
+  // ---- written by UpdateKinematics -------------------------------------------------------------
+  bool valid = false;   // UpdateKinematics has run
+  JointVector q_rad{};  // the configuration the fields below belong to
+
+  // Per hinge (indexed by JointId): unit axis and a point on it, torso frame.
+  std::array<Eigen::Vector3d, kNumJoints> axis_T{};
+  std::array<Eigen::Vector3d, kNumJoints> anchor_T{};
+
+  // Ankle frames (indexed by Side): X_T_foot = pose of the foot's ankle frame in T.
+  std::array<Eigen::Isometry3d, 2> X_T_foot{Eigen::Isometry3d::Identity(),
+                                            Eigen::Isometry3d::Identity()};
+
+  // Whole body: total mass [kg], CoM in T [m], centroidal CRB inertia about the CoM in T
+  // [kg·m²] (Eq. 9's I, FALL_CONTROL §4.2).
+  double mass_kg = 0.0;
+  Eigen::Vector3d p_T_com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_T_com = Eigen::Matrix3d::Zero();
+
+  // Per MuJoCo body (size nbody; body 0 = world, unused): subtree mass [kg], subtree first
+  // moment Σ m p [kg·m] and subtree second moment about the torso origin
+  // Σ (R Ī Rᵀ + m(|p|²E − p pᵀ)) [kg·m²], all in T. The "moving part" of a hinge is a subtree
+  // or its complement (J_I and the CoM Jacobian re-rooting, FALL_CONTROL §4.2).
+  std::vector<double> subtree_mass_kg;
+  std::vector<Eigen::Vector3d> subtree_moment_T;
+  std::vector<Eigen::Matrix3d> subtree_inertia_T;
+
+  // Solver-internal MuJoCo data (kinematics only).
+  mjData_* Mj() { return mj_; }
+  const mjData_* Mj() const { return mj_; }
+
+ private:
+  mjData_* mj_ = nullptr;
+};
+
+}  // namespace safefall
