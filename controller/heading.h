@@ -18,7 +18,9 @@ inline double WrapAngle_rad(double angle_rad) {
 }
 
 // Wraps an angle to (−180, 180].
-inline double WrapAngle_deg(double angle_deg) { return WrapAngle_rad(angle_deg / kDegPerRad) * kDegPerRad; }
+inline double WrapAngle_deg(double angle_deg) {
+  return WrapAngle_rad(angle_deg / kDegPerRad) * kDegPerRad;
+}
 
 inline double HeadingDegFromAzimuthRad(double azimuth_W_rad) {
   return WrapAngle_deg(-azimuth_W_rad * kDegPerRad);

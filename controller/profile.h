@@ -9,16 +9,16 @@ namespace safefall {
 
 struct Profile {
   std::string name = "ideal";
-  double control_period_s = 0.001;    // 1 kHz ideal, ≈ 1/30 s on the hardware
-  double command_latency_s = 0.0;     // delay from WriteCommand to the actuators
-  bool joint_velocities = true;       // ideal: exact q̇; hardware: angles only
-  bool ground_truth_pose = true;      // ideal: exact body pose; hardware: estimated (Eq. 10–13)
-  bool has_yaw = true;                // hardware: only with the extra IMU (paper Fig. 5)
-  double joint_angle_noise_rad = 0.0; // encoder noise (12-bit: 0.1°, NAO_FACTS §6.1)
-  double imu_angle_noise_rad = 0.0;   // roll/pitch noise of the on-board filter
-  double yaw_drift_rad_s = 0.0;       // drift of the extra IMU's yaw
+  double control_period_s = 0.001;     // 1 kHz ideal, ≈ 1/30 s on the hardware
+  double command_latency_s = 0.0;      // delay from WriteCommand to the actuators
+  bool joint_velocities = true;        // ideal: exact q̇; hardware: angles only
+  bool ground_truth_pose = true;       // ideal: exact body pose; hardware: estimated (Eq. 10–13)
+  bool has_yaw = true;                 // hardware: only with the extra IMU (paper Fig. 5)
+  double joint_angle_noise_rad = 0.0;  // encoder noise (12-bit: 0.1°, NAO_FACTS §6.1)
+  double imu_angle_noise_rad = 0.0;    // roll/pitch noise of the on-board filter
+  double yaw_drift_rad_s = 0.0;        // drift of the extra IMU's yaw
   double fsr_noise_N = 0.0;
-  double torque_scale = 1.0;          // fraction of stall torque available (stall under load)
+  double torque_scale = 1.0;  // fraction of stall torque available (stall under load)
 
   static Profile Ideal();
   static Profile NaoHardware();

@@ -47,11 +47,10 @@ enum JointId : int {
 };
 
 inline constexpr std::array<std::string_view, kNumJoints> kJointNames = {
-    "HeadYaw",        "HeadPitch",     "LShoulderPitch", "LShoulderRoll", "LElbowYaw",
-    "LElbowRoll",     "LWristYaw",     "LHipYawPitch",   "LHipRoll",      "LHipPitch",
-    "LKneePitch",     "LAnklePitch",   "LAnkleRoll",     "RHipYawPitch",  "RHipRoll",
-    "RHipPitch",      "RKneePitch",    "RAnklePitch",    "RAnkleRoll",    "RShoulderPitch",
-    "RShoulderRoll",  "RElbowYaw",     "RElbowRoll",     "RWristYaw"};
+    "HeadYaw",    "HeadPitch",      "LShoulderPitch", "LShoulderRoll", "LElbowYaw",  "LElbowRoll",
+    "LWristYaw",  "LHipYawPitch",   "LHipRoll",       "LHipPitch",     "LKneePitch", "LAnklePitch",
+    "LAnkleRoll", "RHipYawPitch",   "RHipRoll",       "RHipPitch",     "RKneePitch", "RAnklePitch",
+    "RAnkleRoll", "RShoulderPitch", "RShoulderRoll",  "RElbowYaw",     "RElbowRoll", "RWristYaw"};
 
 // The 8 foot force-sensitive resistors, NAOqi order (NAO_FACTS §3.2).
 enum FsrId : int {
@@ -79,18 +78,18 @@ constexpr JointVector FilledJointVector(double value) {
 
 // One reading of every sensor a NAO has.
 struct SensorFrame {
-  double time_s = 0.0;                    // backend clock
-  JointVector q_rad{};                    // measured joint angles
-  bool has_qdot = false;                  // joint velocities only if the backend measures them
-  JointVector qdot_rad_s{};               // valid iff has_qdot
-  Eigen::Vector3d gyro_T_rad_s = Eigen::Vector3d::Zero();     // torso angular rate, torso frame
-  Eigen::Vector3d accel_T_m_s2 = Eigen::Vector3d::Zero();     // specific force, torso frame
-                                                              // (+9.81 on z when upright)
-  double roll_rad = 0.0;                  // torso attitude (on-board filter on the NAO)
+  double time_s = 0.0;       // backend clock
+  JointVector q_rad{};       // measured joint angles
+  bool has_qdot = false;     // joint velocities only if the backend measures them
+  JointVector qdot_rad_s{};  // valid iff has_qdot
+  Eigen::Vector3d gyro_T_rad_s = Eigen::Vector3d::Zero();  // torso angular rate, torso frame
+  Eigen::Vector3d accel_T_m_s2 = Eigen::Vector3d::Zero();  // specific force, torso frame
+                                                           // (+9.81 on z when upright)
+  double roll_rad = 0.0;  // torso attitude (on-board filter on the NAO)
   double pitch_rad = 0.0;
-  bool has_yaw = false;                   // yaw needs the extra IMU (paper §IV-B)
-  double yaw_rad = 0.0;                   // valid iff has_yaw
-  std::array<double, kNumFsrs> fsr_N{};   // normal force per FSR
+  bool has_yaw = false;                  // yaw needs the extra IMU (paper §IV-B)
+  double yaw_rad = 0.0;                  // valid iff has_yaw
+  std::array<double, kNumFsrs> fsr_N{};  // normal force per FSR
 };
 
 // What the controller asks of the joints. Position control is what every backend has;
@@ -106,7 +105,7 @@ struct Capabilities {
   bool has_joint_velocities = false;
   bool has_yaw = false;
   bool has_ground_truth = false;
-  bool can_push = false;          // the backend can apply a simulated push
+  bool can_push = false;  // the backend can apply a simulated push
   double control_period_s = 0.001;
 };
 
@@ -123,8 +122,8 @@ struct GroundTruth {
   static constexpr std::size_t kMaxContacts = 32;
   Eigen::Vector3d p_W_torso = Eigen::Vector3d::Zero();
   Eigen::Quaterniond R_W_torso = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d v_W_torso = Eigen::Vector3d::Zero();       // linear velocity, world frame
-  Eigen::Vector3d omega_W_torso = Eigen::Vector3d::Zero();   // angular velocity, world frame
+  Eigen::Vector3d v_W_torso = Eigen::Vector3d::Zero();      // linear velocity, world frame
+  Eigen::Vector3d omega_W_torso = Eigen::Vector3d::Zero();  // angular velocity, world frame
   JointVector qdot_rad_s{};
   std::array<ContactPoint, kMaxContacts> contacts{};
   std::size_t num_contacts = 0;

@@ -16,15 +16,16 @@
 
 namespace safefall {
 
-inline constexpr const char* kPoseNames[] = {"stand", "single_support_left", "single_support_right"};
+inline constexpr const char* kPoseNames[] = {"stand", "single_support_left",
+                                             "single_support_right"};
 
 struct PushSpec {
   double heading_deg = 0.0;  // direction the force pushes toward (0 = from behind)
   double force_N = 0.0;
   double duration_s = 0.0;
   std::string body = "torso";
-  std::optional<double> height_m;  // application height above the floor; default: body CoM
-  bool release_on_trigger = false; // end the push when the fall controller triggers
+  std::optional<double> height_m;   // application height above the floor; default: body CoM
+  bool release_on_trigger = false;  // end the push when the fall controller triggers
 };
 
 struct ObjectSpec {
@@ -71,7 +72,7 @@ struct TrialResult {
   std::optional<double> fall_heading_deg;
   std::optional<double> predicted_heading_deg;
   std::optional<double> default_heading_deg;
-  std::optional<double> time_to_fall_s;   // from the trigger (or push start) to the fall end
+  std::optional<double> time_to_fall_s;  // from the trigger (or push start) to the fall end
   std::optional<double> trigger_time_s;
   std::optional<double> fall_end_time_s;
   std::string support_action_used = "none";

@@ -73,7 +73,7 @@ class Simulation {
     std::string body;  // "world" for static geoms
     std::string type;  // box | sphere | capsule | cylinder | plane
     std::vector<double> size;
-    Eigen::Vector3d pos = Eigen::Vector3d::Zero();   // in the body frame
+    Eigen::Vector3d pos = Eigen::Vector3d::Zero();  // in the body frame
     Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
     Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1};
   };

@@ -1,0 +1,164 @@
+#include "server/sim/scene_model.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace safefall {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool ReadFile(const fs::path& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  *out = s.str();
+  return true;
+}
+
+// One static cylinder per object, standing on the floor. Names are generated (obj0, obj1, …) so
+// that user-supplied names never reach the XML.
+std::string ObjectGeomsXml(const std::vector<ObjectSpec>& objects) {
+  std::ostringstream xml;
+  xml.precision(17);
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const ObjectSpec& o = objects[i];
+    xml << "    <geom name=\"safefall_obj" << i << "\" type=\"cylinder\" size=\"" << o.radius_m
+        << ' ' << 0.5 * o.height_m << "\" pos=\"" << o.x_m << ' ' << o.y_m << ' '
+        << 0.5 * o.height_m << "\" rgba=\"0.2 0.75 0.3 1\" friction=\"0.8 0.005 0.0001\"/>\n";
+  }
+  return xml.str();
+}
+
+int Id(const mjModel* m, int type, const std::string& name, std::string* missing) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0 && missing->empty()) *missing = name;
+  return id;
+}
+
+std::shared_ptr<const SceneModel> Resolve(std::shared_ptr<const mjModel> model,
+                                          const std::vector<ObjectSpec>& objects,
+                                          std::string* error) {
+  auto scene = std::make_shared<SceneModel>();
+  const mjModel* m = model.get();
+  std::string missing;
+  scene->objects = objects;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    scene->object_geom.push_back(Id(m, mjOBJ_GEOM, "safefall_obj" + std::to_string(i), &missing));
+  }
+  scene->floor_geom = Id(m, mjOBJ_GEOM, "floor", &missing);
+  scene->torso_body = Id(m, mjOBJ_BODY, "torso", &missing);
+  scene->foot_body = {Id(m, mjOBJ_BODY, "l_ankle", &missing),
+                      Id(m, mjOBJ_BODY, "r_ankle", &missing)};
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::string name(kJointNames[j]);
+    const int jid = Id(m, mjOBJ_JOINT, name, &missing);
+    scene->joint_qpos[j] = jid >= 0 ? m->jnt_qposadr[jid] : -1;
+    scene->joint_dof[j] = jid >= 0 ? m->jnt_dofadr[jid] : -1;
+    scene->actuator[j] = j == kRHipYawPitch ? -1 : Id(m, mjOBJ_ACTUATOR, name, &missing);
+  }
+  for (int f = 0; f < kNumFsrs; ++f) {
+    const int sid = Id(m, mjOBJ_SENSOR, std::string(kFsrNames[f]), &missing);
+    scene->fsr_adr[f] = sid >= 0 ? m->sensor_adr[sid] : -1;
+  }
+  const int accel = Id(m, mjOBJ_SENSOR, "imu_accel", &missing);
+  const int gyro = Id(m, mjOBJ_SENSOR, "imu_gyro", &missing);
+  scene->accel_adr = accel >= 0 ? m->sensor_adr[accel] : -1;
+  scene->gyro_adr = gyro >= 0 ? m->sensor_adr[gyro] : -1;
+  scene->key_stand = Id(m, mjOBJ_KEY, "stand", &missing);
+  scene->key_single_left = Id(m, mjOBJ_KEY, "single_support_left", &missing);
+  scene->key_single_right = Id(m, mjOBJ_KEY, "single_support_right", &missing);
+  if (!missing.empty()) {
+    *error = "model is missing the element named '" + missing + "'";
+    return nullptr;
+  }
+  scene->robot_first_body = scene->torso_body;
+  scene->model = std::move(model);
+  return scene;
+}
+
+}  // namespace
+
+int SceneModel::KeyframeOf(const std::string& pose) const {
+  if (pose == "stand") return key_stand;
+  if (pose == "single_support_left") return key_single_left;
+  if (pose == "single_support_right") return key_single_right;
+  return -1;
+}
+
+int SceneModel::ObjectOfGeom(int geom) const {
+  for (std::size_t i = 0; i < object_geom.size(); ++i) {
+    if (object_geom[i] == geom) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
+                                                 const std::vector<ObjectSpec>& objects,
+                                                 std::string* error) {
+  const fs::path dir(model_dir);
+  std::string scene_xml, robot_xml;
+  if (!ReadFile(dir / "scene.xml", &scene_xml)) {
+    *error = "cannot read " + (dir / "scene.xml").string();
+    return nullptr;
+  }
+  if (!ReadFile(dir / "nao.xml", &robot_xml)) {
+    *error = "cannot read " + (dir / "nao.xml").string();
+    return nullptr;
+  }
+  const std::size_t end = scene_xml.rfind("</worldbody>");
+  if (end == std::string::npos) {
+    *error = "scene.xml has no <worldbody>";
+    return nullptr;
+  }
+  scene_xml.insert(end, ObjectGeomsXml(objects));
+
+  // The same object set yields the same model: cache by the generated text.
+  static std::mutex cache_mutex;
+  static std::map<std::string, std::weak_ptr<const mjModel>> cache;
+  const std::string key = model_dir + '\n' + scene_xml;
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    if (auto it = cache.find(key); it != cache.end()) {
+      if (auto model = it->second.lock()) return Resolve(std::move(model), objects, error);
+    }
+  }
+
+  // MuJoCo resolves <include> relative to the file it loads, so the generated scene goes to a
+  // private temporary directory next to a copy of the robot.
+  std::error_code ec;
+  const fs::path tmp =
+      fs::temp_directory_path(ec) / ("safefall-" + std::to_string(::getpid()) + "-" +
+                                     std::to_string(std::hash<std::string>{}(key)));
+  fs::create_directories(tmp, ec);
+  {
+    std::ofstream(tmp / "scene.xml", std::ios::binary) << scene_xml;
+    std::ofstream(tmp / "nao.xml", std::ios::binary) << robot_xml;
+  }
+  char err[1024] = "";
+  mjModel* raw = mj_loadXML((tmp / "scene.xml").c_str(), nullptr, err, sizeof(err));
+  fs::remove_all(tmp, ec);
+  if (!raw) {
+    *error = std::string("MuJoCo could not load the model: ") + err;
+    return nullptr;
+  }
+  std::shared_ptr<const mjModel> model(
+      raw, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    for (auto it = cache.begin(); it != cache.end();) {
+      it = it->second.expired() ? cache.erase(it) : std::next(it);
+    }
+    cache[key] = model;
+  }
+  return Resolve(std::move(model), objects, error);
+}
+
+}  // namespace safefall

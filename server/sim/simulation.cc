@@ -1,0 +1,287 @@
+#include "server/sim/simulation.h"
+
+#include <cmath>
+
+#include "controller/fall/fall_controller.h"
+#include "controller/heading.h"
+#include "server/sim/mujoco_world.h"
+#include "server/sim/sim_robot.h"
+#include "server/sim/trial_recorder.h"
+
+namespace safefall {
+
+struct Simulation::Impl {
+  SimulationOptions options;
+  std::shared_ptr<const SceneModel> scene;
+  std::unique_ptr<MujocoWorld> world;
+  std::unique_ptr<SimRobot> robot;
+  std::unique_ptr<FallController> controller;
+  std::string pose = "stand";
+  std::uint64_t seed = 0;
+  JointVector q_hold_rad{};
+  int steps_per_control = 1;
+  int next_push_id = 1;
+  TrialRecorder recorder;
+  PushSpec last_push;
+  std::function<void(const TrialEvent&)> sink;
+  SensorFrame sensors;
+  GroundTruth truth;
+  JointCommand command;
+  FallPhase last_phase = FallPhase::kBalancing;
+
+  void Emit(const std::string& event, const std::string& detail = {}) {
+    recorder.AddEvent(world->time_s(), event, detail);
+    if (sink) sink(TrialEvent{world->time_s(), event, detail});
+  }
+  const GroundTruth* Truth() { return robot->ReadGroundTruth(truth) ? &truth : nullptr; }
+  void ResetWorld() {
+    world->ResetToKeyframe(scene->KeyframeOf(pose));
+    const mjData* d = world->data();
+    for (int j = 0; j < kNumJoints; ++j) q_hold_rad[j] = d->qpos[scene->joint_qpos[j]];
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (scene->actuator[j] >= 0) q_hold_rad[j] = d->ctrl[scene->actuator[j]];
+    }
+    q_hold_rad[kRHipYawPitch] = q_hold_rad[kLHipYawPitch];
+    robot->Reset(seed, q_hold_rad);
+    robot->ReadSensors(sensors);
+    controller->Reset(sensors, Truth(), q_hold_rad);
+    last_phase = FallPhase::kBalancing;
+    recorder = TrialRecorder{};
+  }
+  void SyncObjectsToController() {
+    std::vector<AvoidObject> avoid;
+    for (const ObjectSpec& o : scene->objects)
+      avoid.push_back({{o.x_m, o.y_m}, o.radius_m, o.weight});
+    controller->SetObjects(avoid);
+  }
+  bool Rebuild(const std::vector<ObjectSpec>& objects, const Profile& profile, std::string* error) {
+    auto new_scene = LoadSceneModel(options.model_dir, objects, error);
+    if (!new_scene) return false;
+    scene = std::move(new_scene);
+    world = std::make_unique<MujocoWorld>(scene);
+    options.profile = profile;
+    robot = std::make_unique<SimRobot>(*world, profile, seed);
+    steps_per_control =
+        std::max(1, static_cast<int>(std::lround(profile.control_period_s / world->timestep_s())));
+    SyncObjectsToController();
+    ResetWorld();
+    return true;
+  }
+};
+
+std::unique_ptr<Simulation> Simulation::Create(const SimulationOptions& options,
+                                               std::string* error) {
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->controller = FallController::Create(options.model_dir + "/nao.xml", error);
+  if (!impl->controller) return nullptr;
+  impl->controller->SetConfig(options.controller);
+  if (!impl->Rebuild(options.objects, options.profile, error)) return nullptr;
+  return std::unique_ptr<Simulation>(new Simulation(std::move(impl)));
+}
+
+Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Simulation::~Simulation() = default;
+
+bool Simulation::Reset(const std::string& pose, std::uint64_t seed, SimError* error) {
+  if (impl_->scene->KeyframeOf(pose) < 0) {
+    *error = {"bad_request", "pose must be one of stand, single_support_left, single_support_right",
+              "pose"};
+    return false;
+  }
+  impl_->pose = pose;
+  impl_->seed = seed;
+  impl_->ResetWorld();
+  impl_->Emit("reset", pose);
+  return true;
+}
+
+bool Simulation::SetObjects(const std::vector<ObjectSpec>& objects, SimError* error) {
+  std::string message;
+  if (!impl_->Rebuild(objects, impl_->options.profile, &message)) {
+    *error = {"bad_request", message, "objects"};
+    return false;
+  }
+  impl_->options.objects = objects;
+  return true;
+}
+
+bool Simulation::SetController(const FallControllerConfig& config, SimError* /*error*/) {
+  impl_->options.controller = config;
+  impl_->controller->SetConfig(config);
+  return true;
+}
+
+bool Simulation::SetProfile(const Profile& profile, SimError* error) {
+  const double dt = impl_->world->timestep_s();
+  const double ratio = profile.control_period_s / dt;
+  if (!(ratio >= 1.0 - 1e-9) || std::abs(ratio - std::round(ratio)) > 1e-6) {
+    *error = {"bad_request",
+              "profile.control_period_s must be a positive multiple of the physics step (" +
+                  std::to_string(dt) + " s)",
+              "control_period_s"};
+    return false;
+  }
+  std::string message;
+  return impl_->Rebuild(impl_->options.objects, profile, &message);
+}
+
+int Simulation::Push(const PushSpec& push, SimError* error) {
+  Impl& s = *impl_;
+  const mjModel* m = s.world->model();
+  const int body = mj_name2id(m, mjOBJ_BODY, push.body.c_str());
+  if (body < 0 || !s.scene->IsRobotBody(body)) {
+    *error = {"not_found", "push.body '" + push.body + "' is not a body of the robot", "body"};
+    return 0;
+  }
+  const mjData* d = s.world->data();
+  Eigen::Vector3d p_W(d->xipos + 3 * body);
+  if (push.height_m) p_W.z() = *push.height_m;
+  const Eigen::Vector2d dir = DirectionFromHeadingDeg(push.heading_deg);
+  const Eigen::Vector3d force_W(push.force_N * dir.x(), push.force_N * dir.y(), 0.0);
+  s.world->StartPush(body, force_W, p_W, push.duration_s);
+  s.last_push = push;
+  TrialRequest request;
+  request.pose = s.pose;
+  request.push = push;
+  request.controller = s.options.controller;
+  request.objects = s.scene->objects;
+  request.profile = s.options.profile;
+  request.seed = s.seed;
+  TrialRecorderConfig rc;
+  s.recorder.Start(*s.world, request, rc);
+  s.Emit("push_started");
+  return s.next_push_id++;
+}
+
+bool Simulation::StepControl() {
+  Impl& s = *impl_;
+  s.robot->ReadSensors(s.sensors);
+  s.controller->Update(s.sensors, s.Truth(), s.command);
+  s.robot->WriteCommand(s.command);
+  const FallStatus& status = s.controller->status();
+  if (status.phase != s.last_phase) {
+    if (status.phase == FallPhase::kFalling) {
+      s.Emit("fall_detected");
+      if (s.world->push().active && s.last_push.release_on_trigger) s.world->EndPush();
+    }
+    if (status.phase == FallPhase::kActing) {
+      s.Emit("action_started", std::string(SupportActionName(status.action_used)));
+    }
+    s.last_phase = status.phase;
+  }
+  for (int i = 0; i < s.steps_per_control; ++i) {
+    s.robot->ApplyDueCommands();
+    if (!s.world->Step()) {
+      s.recorder.MarkDiverged(s.world->time_s());
+      if (s.sink) s.sink(TrialEvent{s.world->time_s(), "sim_diverged", s.pose});
+      s.ResetWorld();
+      return false;
+    }
+  }
+  const bool was_active = s.recorder.active();
+  s.recorder.Tick(*s.world, s.controller->state(), status, s.world->push().active);
+  if (was_active && s.recorder.finished() && s.sink) {
+    s.sink(TrialEvent{s.world->time_s(), "trial_done", {}});
+  }
+  return true;
+}
+
+double Simulation::time_s() const { return impl_->world->time_s(); }
+double Simulation::control_period_s() const {
+  return impl_->steps_per_control * impl_->world->timestep_s();
+}
+double Simulation::physics_timestep_s() const { return impl_->world->timestep_s(); }
+const FallControllerConfig& Simulation::controller_config() const {
+  return impl_->options.controller;
+}
+const std::vector<ObjectSpec>& Simulation::objects() const { return impl_->scene->objects; }
+const Profile& Simulation::profile() const { return impl_->options.profile; }
+const std::string& Simulation::pose() const { return impl_->pose; }
+bool Simulation::TrialActive() const { return impl_->recorder.active(); }
+bool Simulation::TrialFinished() const { return impl_->recorder.finished(); }
+
+std::optional<TrialResult> Simulation::TakeFinishedTrial() {
+  auto r = impl_->recorder.Take();
+  if (r) r->source = "live";
+  return r;
+}
+
+void Simulation::SetEventSink(std::function<void(const TrialEvent&)> sink) {
+  impl_->sink = std::move(sink);
+}
+
+void Simulation::FillSnapshot(Snapshot& out) const {
+  const Impl& s = *impl_;
+  const mjModel* m = s.world->model();
+  const mjData* d = s.world->data();
+  out.time_s = d->time;
+  out.profile = s.options.profile.name;
+  out.bodies.resize(m->nbody - s.scene->robot_first_body);
+  for (int b = s.scene->robot_first_body; b < m->nbody; ++b) {
+    BodyPose& p = out.bodies[b - s.scene->robot_first_body];
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    p.name = name ? name : "";
+    p.pos = Eigen::Vector3d(d->xpos + 3 * b);
+    p.quat_wxyz = Eigen::Vector4d(d->xquat + 4 * b);
+  }
+  for (int j = 0; j < kNumJoints; ++j) out.q_rad[j] = d->qpos[s.scene->joint_qpos[j]];
+  const RobotState& state = s.controller->state();
+  out.p_W_com = s.world->RobotCom();
+  out.p_W_cop.reset();
+  if (state.has_cop) out.p_W_cop = state.p_W_cop;
+  out.p_W_capture_point = state.p_W_capture_point;
+  out.support_polygon_W.assign(state.support_polygon_W.begin(),
+                               state.support_polygon_W.begin() + state.support_polygon_size);
+  out.lean_deg = state.lean_rad * kDegPerRad;
+  for (int f = 0; f < kNumFsrs; ++f) out.fsr_N[f] = s.sensors.fsr_N[f];
+  out.controller_config = s.options.controller;
+  out.controller_status = s.controller->status();
+  out.objects = s.scene->objects;
+  out.push.reset();
+  if (s.world->push().active) {
+    PushStatus p;
+    p.active = true;
+    p.heading_deg = s.last_push.heading_deg;
+    p.force_N = s.last_push.force_N;
+    p.p_W_application = s.world->PushPointWorld();
+    out.push = p;
+  }
+}
+
+Simulation::ModelInfo Simulation::DescribeModel() const {
+  const mjModel* m = impl_->world->model();
+  ModelInfo info;
+  auto name_of = [m](int type, int id) {
+    const char* n = mj_id2name(m, type, id);
+    return std::string(n ? n : "");
+  };
+  for (int b = 0; b < m->nbody; ++b) {
+    info.bodies.push_back(
+        {b == 0 ? "world" : name_of(mjOBJ_BODY, b),
+         b == 0 ? ""
+                : (m->body_parentid[b] == 0 ? "world" : name_of(mjOBJ_BODY, m->body_parentid[b]))});
+  }
+  static constexpr const char* kTypes[] = {"plane",     "hfield",   "sphere", "capsule",
+                                           "ellipsoid", "cylinder", "box",    "mesh"};
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int type = m->geom_type[g];
+    if (type < 0 || type > 7 || type == mjGEOM_HFIELD || type == mjGEOM_MESH) continue;
+    GeomInfo gi;
+    gi.body = m->geom_bodyid[g] == 0 ? "world" : name_of(mjOBJ_BODY, m->geom_bodyid[g]);
+    gi.type = kTypes[type];
+    gi.size.assign(m->geom_size + 3 * g, m->geom_size + 3 * g + 3);
+    gi.pos = Eigen::Vector3d(m->geom_pos + 3 * g);
+    gi.quat_wxyz = Eigen::Vector4d(m->geom_quat + 4 * g);
+    gi.rgba = Eigen::Vector4f(m->geom_rgba + 4 * g).cast<double>();
+    info.geoms.push_back(std::move(gi));
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int jid = mj_name2id(m, mjOBJ_JOINT, std::string(kJointNames[j]).c_str());
+    info.joints.push_back(
+        {std::string(kJointNames[j]), m->jnt_range[2 * jid], m->jnt_range[2 * jid + 1]});
+  }
+  return info;
+}
+
+}  // namespace safefall

@@ -1,0 +1,102 @@
+#include "server/sim/trial_recorder.h"
+
+#include "controller/heading.h"
+
+namespace safefall {
+
+void TrialRecorder::Start(const MujocoWorld& world, const TrialRequest& request,
+                          const TrialRecorderConfig& config) {
+  config_ = config;
+  result_ = TrialResult{};
+  result_.request = request;
+  result_.inertia_shaping = request.controller.inertia_shaping;
+  active_ = true;
+  finished_ = false;
+  taken_ = false;
+  start_s_ = world.time_s();
+  next_sample_s_ = start_s_;
+  push_end_s_ = start_s_ + request.push.duration_s;
+  p_W_com_start_ = world.RobotCom();
+  AddEvent(start_s_, "push_started");
+}
+
+void TrialRecorder::AddEvent(double t_s, const std::string& event, const std::string& detail) {
+  if (!active_) return;
+  result_.events.push_back({t_s - start_s_, event, detail});
+}
+
+void TrialRecorder::Sample(const MujocoWorld& world, const RobotState& state) {
+  TrackSample s;
+  s.t_s = world.time_s() - start_s_;
+  s.p_W_com = world.RobotCom();
+  if (state.has_cop) s.p_W_cop = state.p_W_cop;
+  s.p_W_capture_point = state.p_W_capture_point;
+  s.support_polygon_W.assign(state.support_polygon_W.begin(),
+                             state.support_polygon_W.begin() + state.support_polygon_size);
+  s.lean_rad = state.lean_rad;
+  result_.com_track.push_back(std::move(s));
+}
+
+void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
+                         const FallStatus& status, bool push_active) {
+  if (!active_) return;
+  const double t = world.time_s();
+  if (t + 1e-9 >= next_sample_s_) {
+    Sample(world, state);
+    next_sample_s_ += config_.sample_period_s;
+  }
+  if (status.trigger_time_s && !result_.trigger_time_s) {
+    result_.trigger_time_s = *status.trigger_time_s - start_s_;
+  }
+  if (push_active) push_end_s_ = t;
+  const double com_z = world.RobotCom().z();
+  const bool fallen = com_z < config_.fallen_com_height_fraction * p_W_com_start_.z() ||
+                      world.NonFootFloorContact() || world.NonFootObjectContact();
+  if (fallen) {
+    Finish(world, status, true);
+  } else if (t - push_end_s_ > config_.survive_after_push_s || t - start_s_ > config_.max_time_s) {
+    Finish(world, status, false);
+  }
+}
+
+void TrialRecorder::Finish(const MujocoWorld& world, const FallStatus& status, bool fell) {
+  const double t = world.time_s();
+  Sample(world, RobotState{});  // final CoM sample (support quantities are meaningless now)
+  result_.fell = fell;
+  result_.fall_end_time_s = t - start_s_;
+  const Eigen::Vector3d d = world.RobotCom() - p_W_com_start_;
+  if (fell) {
+    result_.fall_heading_deg = HeadingDegFromVector(d.head<2>());
+    const double from_s = result_.trigger_time_s ? *result_.trigger_time_s : 0.0;
+    result_.time_to_fall_s = *result_.fall_end_time_s - from_s;
+    AddEvent(t, "fallen");
+  } else {
+    AddEvent(t, "survived");
+  }
+  result_.predicted_heading_deg = status.predicted_heading_deg;
+  result_.default_heading_deg = status.default_heading_deg;
+  result_.support_action_used = std::string(SupportActionName(status.action_used));
+  const auto& touched = world.ObjectsTouched();
+  for (std::size_t i = 0; i < touched.size(); ++i) {
+    if (touched[i]) result_.objects_hit.push_back(world.scene().objects[i].name);
+  }
+  active_ = false;
+  finished_ = true;
+}
+
+void TrialRecorder::MarkDiverged(double t_s) {
+  if (!active_) return;
+  AddEvent(t_s, "sim_diverged");
+  result_.diverged = true;
+  result_.fell = false;
+  active_ = false;
+  finished_ = true;
+}
+
+std::optional<TrialResult> TrialRecorder::Take() {
+  if (!finished_ || taken_) return std::nullopt;
+  taken_ = true;
+  return std::move(result_);
+}
+
+}  // namespace safefall
