@@ -280,6 +280,26 @@ TEST_F(NaoModel, StandsTenSecondsAndFsrsCarryTheWeight) {
   ExpectNoWarnings(data_.get());
 }
 
+// Standing still, the IMU sees gravity as specific force +g on torso z, no rotation, upright.
+TEST_F(NaoModel, ImuReadsGravityWhenStanding) {
+  ResetToKey("stand");
+  Hold(2.0);
+  const int accel = Id(mjOBJ_SENSOR, "imu_accel"), gyro = Id(mjOBJ_SENSOR, "imu_gyro"),
+            quat = Id(mjOBJ_SENSOR, "imu_quat");
+  const Eigen::Map<const Eigen::Vector3d> a(data_->sensordata + model_->sensor_adr[accel]);
+  const Eigen::Map<const Eigen::Vector3d> w(data_->sensordata + model_->sensor_adr[gyro]);
+  EXPECT_NEAR(a.z(), kGravity_m_s2, 0.01 * kGravity_m_s2);
+  EXPECT_LT(a.head<2>().norm(), 0.05 * kGravity_m_s2);
+  EXPECT_LT(w.norm(), 0.01);
+  EXPECT_GT(std::abs(data_->sensordata[model_->sensor_adr[quat]]), std::cos(1 * kDeg));  // |w|
+  const int site = Id(mjOBJ_SITE, "imu");
+  EXPECT_EQ(model_->site_bodyid[site], Id(mjOBJ_BODY, "torso"));
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(model_->site_pos + 3 * site) -
+             Eigen::Vector3d(-0.008, 0.006, 0.029))
+                .norm(),
+            1e-12);
+}
+
 TEST_F(NaoModel, BalancesOnEachFootInSingleSupport) {
   const double weight_N = mj_getTotalmass(model_.get()) * kGravity_m_s2;
   for (const bool left : {true, false}) {
