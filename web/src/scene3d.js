@@ -1,0 +1,332 @@
+// The 3D scene: robot geoms from GET /api/v1/model, floor, grid, lights, shadows, orbit camera.
+//
+// Reads: the model (bodies, geoms in the BODY frame), body poses in the WORLD frame (from the
+//   stream or a replay), both z-up; see frames.js.
+// Writes: the canvas; picking helpers (robot hit, floor point) for the controls.
+// Parameters: SceneConfig below.
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+export const SceneConfig = {
+  floorHalfSize_m: 5,      // used when the model's plane has size 0 (MuJoCo: infinite)
+  gridMinor_m: 0.1,
+  gridMajor_m: 1.0,
+  shadowMapSize_px: 2048,
+  shadowHalfExtent_m: 1.5, // the light's shadow camera covers ±this around the robot
+  followRootBody: 'torso',
+  cameraStart_m: [1.1, -0.9, 0.65],  // world frame, looking at the robot
+  targetStart_m: [0.05, 0.0, 0.25],
+};
+
+const kNumSegments = 24;
+
+function colorOf(rgba) {
+  const c = new THREE.Color().setRGB(rgba?.[0] ?? 0.7, rgba?.[1] ?? 0.7, rgba?.[2] ?? 0.7, THREE.SRGBColorSpace);
+  return c;
+}
+
+// three.js geometry of one MuJoCo geom (sizes per MuJoCo: sphere [r], capsule [r, half-length]
+// along local z, cylinder [r, half-height] along local z, box half-sizes, ellipsoid radii,
+// plane [hx, hy, spacing]); null for unsupported types.
+export function geometryOfGeom(type, size, config = SceneConfig) {
+  const s = size ?? [];
+  switch (type) {
+    case 'sphere':
+      return new THREE.SphereGeometry(s[0], kNumSegments, kNumSegments / 2);
+    case 'ellipsoid': {
+      const g = new THREE.SphereGeometry(1, kNumSegments, kNumSegments / 2);
+      g.scale(s[0], s[1] ?? s[0], s[2] ?? s[0]);
+      return g;
+    }
+    case 'capsule': {
+      const g = new THREE.CapsuleGeometry(s[0], 2 * (s[1] ?? 0), 8, kNumSegments);
+      g.rotateX(Math.PI / 2);  // three's capsule is along y; MuJoCo's along z
+      return g;
+    }
+    case 'cylinder': {
+      const g = new THREE.CylinderGeometry(s[0], s[0], 2 * (s[1] ?? 0), kNumSegments);
+      g.rotateX(Math.PI / 2);
+      return g;
+    }
+    case 'box':
+      return new THREE.BoxGeometry(2 * s[0], 2 * (s[1] ?? s[0]), 2 * (s[2] ?? s[0]));
+    case 'plane': {
+      const hx = s[0] > 0 ? s[0] : config.floorHalfSize_m;
+      const hy = s[1] > 0 ? s[1] : config.floorHalfSize_m;
+      return new THREE.PlaneGeometry(2 * hx, 2 * hy);  // in local xy, normal +z: as MuJoCo
+    }
+    default:
+      return null;
+  }
+}
+
+export class Scene3D {
+  constructor(canvas, config = SceneConfig) {
+    this.config_ = { ...SceneConfig, ...config };
+    this.canvas = canvas;
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.shadowMap.enabled = true;
+    this.renderer.shadowMap.type = THREE.PCFShadowMap;
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(0xe8edf2);
+
+    // World root: z-up world coordinates inside, y-up three.js outside (DESIGN.md §4).
+    this.root = new THREE.Group();
+    this.root.name = 'WorldRoot';
+    this.root.rotation.x = -Math.PI / 2;
+    this.scene.add(this.root);
+
+    this.camera = new THREE.PerspectiveCamera(45, 1, 0.02, 100);
+    this.camera.position.copy(this.toThree_(this.config_.cameraStart_m));
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.target.copy(this.toThree_(this.config_.targetStart_m));
+    this.controls.enableDamping = true;
+    this.controls.update();
+    this.follow = true;
+    this.lastFollowPoint_ = null;
+
+    this.addLights_();
+    this.addGrid_();
+
+    this.robot = new THREE.Group();  // one child group per body, named by body name
+    this.robot.name = 'Robot';
+    this.root.add(this.robot);
+    this.bodyGroups = new Map();
+    this.worldMeshes = [];
+    this.pickPlane_ = new THREE.Plane(new THREE.Vector3(0, 1, 0), 0);  // three.js y-up floor
+    this.raycaster_ = new THREE.Raycaster();
+    this.ghostMaterial_ = null;
+    this.onResize_();
+    new ResizeObserver(() => this.onResize_()).observe(canvas.parentElement);
+  }
+
+  toThree_(p) {
+    return new THREE.Vector3(p[0], p[2], -p[1]);
+  }
+
+  addLights_() {
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.2));
+    const sun = new THREE.DirectionalLight(0xffffff, 2.0);
+    sun.castShadow = true;
+    sun.shadow.mapSize.set(this.config_.shadowMapSize_px, this.config_.shadowMapSize_px);
+    const e = this.config_.shadowHalfExtent_m;
+    Object.assign(sun.shadow.camera, { left: -e, right: e, top: e, bottom: -e, near: 0.1, far: 10 });
+    sun.shadow.bias = -0.0005;
+    this.sun = sun;
+    this.sunOffset_ = new THREE.Vector3(1.5, 3.0, 1.0);  // three.js frame, relative to the target
+    sun.position.copy(this.sunOffset_);
+    this.scene.add(sun);
+    this.scene.add(sun.target);
+  }
+
+  addGrid_() {
+    const size = 2 * this.config_.floorHalfSize_m;
+    const minor = new THREE.GridHelper(size, Math.round(size / this.config_.gridMinor_m), 0xb8c0c8, 0xc8d0d8);
+    minor.position.y = 0.0005;
+    minor.material.transparent = true;
+    minor.material.opacity = 0.6;
+    const major = new THREE.GridHelper(size, Math.round(size / this.config_.gridMajor_m), 0x7a8794, 0x7a8794);
+    major.position.y = 0.001;
+    this.scene.add(minor, major);
+    // World axes at the origin: x red (forward), y green (left).
+    const axes = new THREE.Group();
+    const mk = (dir, color) => {
+      const a = new THREE.ArrowHelper(new THREE.Vector3(...dir), new THREE.Vector3(0, 0, 0.002), 0.25, color, 0.05, 0.03);
+      axes.add(a);
+    };
+    mk([1, 0, 0], 0xd04040);
+    mk([0, 1, 0], 0x40a040);
+    this.root.add(axes);
+  }
+
+  onResize_() {
+    const parent = this.canvas.parentElement;
+    const w = Math.max(1, parent.clientWidth);
+    const h = Math.max(1, parent.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  // Builds the robot and the floor from GET /api/v1/model; replaces a previous build.
+  // skipGeomNames: names of geoms that are drawn elsewhere (objects).
+  buildFromModel(model, skipGeomNames = new Set()) {
+    for (const g of this.bodyGroups.values()) g.removeFromParent();
+    for (const m of this.worldMeshes) m.removeFromParent();
+    this.bodyGroups.clear();
+    this.worldMeshes = [];
+    const worldBodies = new Set(['world']);
+    for (const b of model.bodies ?? []) {
+      if (b.name === 'world' || b.parent === undefined || b.parent === null || b.parent === '') worldBodies.add(b.name);
+    }
+    let unsupported = 0;
+    for (const geom of model.geoms ?? []) {
+      if (geom.name && skipGeomNames.has(geom.name)) continue;
+      const rgba = geom.rgba ?? [0.7, 0.7, 0.7, 1];
+      if (rgba[3] === 0) continue;
+      const geometry = geometryOfGeom(geom.type, geom.size, this.config_);
+      if (!geometry) {
+        unsupported += 1;
+        continue;
+      }
+      const isPlane = geom.type === 'plane';
+      const material = isPlane
+        ? new THREE.MeshStandardMaterial({ color: colorOf(rgba), roughness: 0.95, metalness: 0 })
+        : new THREE.MeshStandardMaterial({
+            color: colorOf(rgba),
+            roughness: 0.55,
+            metalness: 0.05,
+            transparent: rgba[3] < 1,
+            opacity: rgba[3],
+          });
+      const mesh = new THREE.Mesh(geometry, material);
+      const p = geom.pos ?? [0, 0, 0];
+      const q = geom.quat ?? [1, 0, 0, 0];
+      mesh.position.set(p[0], p[1], p[2]);
+      mesh.quaternion.set(q[1], q[2], q[3], q[0]);
+      mesh.name = geom.name ?? `${geom.body}:${geom.type}`;
+      mesh.userData.body = geom.body;
+      if (isPlane || worldBodies.has(geom.body)) {
+        mesh.receiveShadow = true;
+        mesh.castShadow = !isPlane;
+        if (isPlane) mesh.position.z -= 0.001;  // keep the grid visible on top
+        this.root.add(mesh);
+        this.worldMeshes.push(mesh);
+        continue;
+      }
+      mesh.castShadow = true;
+      mesh.receiveShadow = true;
+      this.bodyGroup_(geom.body).add(mesh);
+    }
+    this.unsupportedGeoms = unsupported;
+  }
+
+  bodyGroup_(name) {
+    let g = this.bodyGroups.get(name);
+    if (!g) {
+      g = new THREE.Group();
+      g.name = name;
+      g.userData.body = name;
+      this.robot.add(g);
+      this.bodyGroups.set(name, g);
+    }
+    return g;
+  }
+
+  // Poses bodies from [{name, pos, quat (w,x,y,z)}] in the world frame.
+  setBodyPoses(bodies) {
+    for (const b of bodies) {
+      const g = this.bodyGroups.get(b.name);
+      if (!g) continue;
+      g.position.set(b.pos[0], b.pos[1], b.pos[2]);
+      g.quaternion.set(b.quat[1], b.quat[2], b.quat[3], b.quat[0]);
+    }
+  }
+
+  // Draws the robot translucent (replay without body frames) or solid.
+  setRobotGhost(ghost) {
+    this.robot.traverse((o) => {
+      if (!o.isMesh) return;
+      if (ghost) {
+        if (!o.userData.solidMaterial) o.userData.solidMaterial = o.material;
+        if (!o.userData.ghostMaterial) {
+          o.userData.ghostMaterial = o.material.clone();
+          o.userData.ghostMaterial.transparent = true;
+          o.userData.ghostMaterial.opacity = 0.25;
+          o.userData.ghostMaterial.depthWrite = false;
+        }
+        o.material = o.userData.ghostMaterial;
+        o.castShadow = false;
+      } else if (o.userData.solidMaterial) {
+        o.material = o.userData.solidMaterial;
+        o.castShadow = true;
+      }
+    });
+  }
+
+  // World position of a body (or null).
+  bodyPosition(name) {
+    const g = this.bodyGroups.get(name) ?? this.bodyGroups.values().next().value;
+    return g ? [g.position.x, g.position.y, g.position.z] : null;
+  }
+
+  // Moves the camera with the robot: the orbit target follows the followed point horizontally.
+  followPoint(p_W) {
+    if (!this.follow || !p_W) {
+      this.lastFollowPoint_ = null;
+      return;
+    }
+    const now = this.toThree_([p_W[0], p_W[1], 0]);
+    if (this.lastFollowPoint_) {
+      const d = now.clone().sub(this.lastFollowPoint_);
+      this.camera.position.add(d);
+      this.controls.target.add(d);
+    }
+    this.lastFollowPoint_ = now;
+  }
+
+  resetCamera() {
+    const c = this.bodyPosition(this.config_.followRootBody) ?? [0, 0, 0];
+    const s = this.config_.cameraStart_m;
+    const t = this.config_.targetStart_m;
+    this.camera.position.copy(this.toThree_([c[0] + s[0], c[1] + s[1], s[2]]));
+    this.controls.target.copy(this.toThree_([c[0] + t[0], c[1] + t[1], t[2]]));
+    this.lastFollowPoint_ = null;
+    this.controls.update();
+  }
+
+  setView(name) {
+    const c = this.bodyPosition(this.config_.followRootBody) ?? [0, 0, 0];
+    const views = {
+      top: [0.001, 0, 2.2],
+      front: [1.6, 0, 0.4],
+      side: [0, -1.6, 0.4],
+      iso: this.config_.cameraStart_m,
+    };
+    const v = views[name] ?? views.iso;
+    this.camera.position.copy(this.toThree_([c[0] + v[0], c[1] + v[1], v[2]]));
+    this.controls.target.copy(this.toThree_([c[0], c[1], name === 'top' ? 0 : 0.3]));
+    this.lastFollowPoint_ = null;
+    this.controls.update();
+  }
+
+  // Normalised device coordinates of a pointer event.
+  ndc_(ev) {
+    const r = this.canvas.getBoundingClientRect();
+    return new THREE.Vector2(((ev.clientX - r.left) / r.width) * 2 - 1, -((ev.clientY - r.top) / r.height) * 2 + 1);
+  }
+
+  // First robot hit under the pointer: {body, point_W} or null.
+  pickRobot(ev) {
+    this.raycaster_.setFromCamera(this.ndc_(ev), this.camera);
+    const hits = this.raycaster_.intersectObject(this.robot, true);
+    if (!hits.length) return null;
+    const p = this.root.worldToLocal(hits[0].point.clone());
+    return { body: hits[0].object.userData.body, point_W: [p.x, p.y, p.z] };
+  }
+
+  // Objects of `group` under the pointer (three.js intersections).
+  pick(ev, group) {
+    this.raycaster_.setFromCamera(this.ndc_(ev), this.camera);
+    return this.raycaster_.intersectObject(group, true);
+  }
+
+  // World point where the pointer ray meets the horizontal plane z = height_m (or null).
+  pointOnPlane(ev, height_m = 0) {
+    this.raycaster_.setFromCamera(this.ndc_(ev), this.camera);
+    this.pickPlane_.constant = -height_m;
+    const p = new THREE.Vector3();
+    if (!this.raycaster_.ray.intersectPlane(this.pickPlane_, p)) return null;
+    return [p.x, -p.z, p.y];
+  }
+
+  render() {
+    this.controls.update();
+    // Keep the shadow camera around the orbit target.
+    this.sun.target.position.copy(this.controls.target);
+    this.sun.position.copy(this.controls.target).add(this.sunOffset_);
+    this.renderer.render(this.scene, this.camera);
+  }
+}
