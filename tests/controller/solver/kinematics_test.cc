@@ -1,0 +1,296 @@
+// Foot Jacobians (Eq. 1–4), CoM and CoM Jacobian: analytic vs central finite differences, vs
+// MuJoCo's own quantities on an independent mjData, and the shared-HipYawPitch bookkeeping.
+#include "controller/solver/kinematics.h"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <random>
+
+#include "controller/solver/solver_data.h"
+#include "solver_test_util.h"
+#include "support/mujoco_fixture.h"
+
+namespace safefall {
+namespace {
+
+using testing::LoadOrFail;
+using testing::Perturbed;
+using testing::RandomJoints;
+using testing::RotationVectorOf;
+
+constexpr double kStep = 1e-6;  // central-difference step [rad]
+constexpr double kFdTolerance = 1e-6;
+
+struct Models {
+  std::shared_ptr<const RobotModel> mini =
+      LoadOrFail(RobotModel::LoadFromString(testing::MiniNaoXml()));
+  std::shared_ptr<const RobotModel> nao = LoadOrFail(RobotModel::Load(testing::NaoModelPath()));
+};
+
+// Finite-difference twist of a pose-valued function of q along coordinate k: [ṗ; ω] in T.
+template <typename PoseFn>
+Eigen::Matrix<double, 6, 1> FdTwist(const RobotModel& model, SolverData& data, const JointVector& q,
+                                    int k, PoseFn pose) {
+  UpdateKinematics(model, data, Perturbed(model, q, k, kStep));
+  const Eigen::Isometry3d Xp = pose(data);
+  UpdateKinematics(model, data, Perturbed(model, q, k, -kStep));
+  const Eigen::Isometry3d Xm = pose(data);
+  Eigen::Matrix<double, 6, 1> t;
+  t.head<3>() = (Xp.translation() - Xm.translation()) / (2 * kStep);
+  t.tail<3>() = RotationVectorOf(Xp.linear() * Xm.linear().transpose()) / (2 * kStep);
+  UpdateKinematics(model, data, q);
+  return t;
+}
+
+TEST(JacobianTest, LegJacobiansMatchFiniteDifferences) {
+  Models models;
+  std::mt19937 rng(1);
+  for (const auto& model : {models.mini, models.nao}) {
+    ASSERT_TRUE(model);
+    SolverData data(*model);
+    for (int trial = 0; trial < 20; ++trial) {
+      const JointVector q = RandomJoints(*model, rng);
+      UpdateKinematics(*model, data, q);
+      for (Side s : {Side::kLeft, Side::kRight}) {
+        const LegJacobian J = ComputeLegJacobian(*model, data, s);
+        for (int i = 0; i < 6; ++i) {
+          const auto fd = FdTwist(*model, data, q, model->LegCoords(s)[i],
+                                  [s](const SolverData& d) { return FootPose_T(d, s); });
+          EXPECT_LE((J.col(i) - fd).cwiseAbs().maxCoeff(), kFdTolerance)
+              << "side " << Index(s) << " column " << i << "\nJ  " << J.col(i).transpose()
+              << "\nfd " << fd.transpose();
+        }
+      }
+    }
+  }
+}
+
+TEST(JacobianTest, LegJacobianMatchesMujocoBodyJacobian) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  const RobotModel& model = *models.nao;
+  testing::MjModelPtr m = testing::LoadModelOrDie(testing::NaoModelPath());
+  testing::MjDataPtr d = testing::MakeDataOrDie(m.get());
+  SolverData data(model);
+  std::mt19937 rng(2);
+  const JointVector q = RandomJoints(model, rng);
+  UpdateKinematics(model, data, q);
+  // Independent mjData: torso at the origin, identity (so world = T).
+  mju_copy(d->qpos, m->qpos0, m->nq);
+  d->qpos[0] = d->qpos[1] = d->qpos[2] = 0.0;
+  d->qpos[3] = 1.0;
+  d->qpos[4] = d->qpos[5] = d->qpos[6] = 0.0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, std::string(kJointNames[j]).c_str())]] =
+        q[j];
+  }
+  mj_kinematics(m.get(), d.get());
+  mj_comPos(m.get(), d.get());
+  std::vector<double> jacp(3 * m->nv), jacr(3 * m->nv);
+  for (Side s : {Side::kLeft, Side::kRight}) {
+    const int body = mj_name2id(m.get(), mjOBJ_BODY, s == Side::kLeft ? "l_ankle" : "r_ankle");
+    mj_jacBody(m.get(), d.get(), jacp.data(), jacr.data(), body);
+    const LegJacobian J = ComputeLegJacobian(model, data, s);
+    for (int i = 0; i < 6; ++i) {
+      const JointId j = model.LegJoints(s)[i];
+      const int dof =
+          m->jnt_dofadr[mj_name2id(m.get(), mjOBJ_JOINT, std::string(kJointNames[j]).c_str())];
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(J(r, i), jacp[r * m->nv + dof], 1e-12);
+        EXPECT_NEAR(J(3 + r, i), jacr[r * m->nv + dof], 1e-12);
+      }
+    }
+  }
+}
+
+TEST(JacobianTest, FootToFootMatchesFiniteDifferencesAndPaperBlockForm) {
+  Models models;
+  std::mt19937 rng(3);
+  for (const auto& model : {models.mini, models.nao}) {
+    ASSERT_TRUE(model);
+    SolverData data(*model);
+    for (int trial = 0; trial < 10; ++trial) {
+      const JointVector q = RandomJoints(*model, rng);
+      UpdateKinematics(*model, data, q);
+      const FootToFootJacobian J = ComputeFootToFootJacobian(*model, data);
+      for (int k = 0; k < kNumLegCoords; ++k) {
+        const auto fd_R = FdTwist(*model, data, q, k,
+                                  [](const SolverData& d) { return FootPose_T(d, Side::kRight); });
+        const auto fd_L = FdTwist(*model, data, q, k,
+                                  [](const SolverData& d) { return FootPose_T(d, Side::kLeft); });
+        EXPECT_LE((J.col(k) - (fd_R - fd_L)).cwiseAbs().maxCoeff(), kFdTolerance) << "column " << k;
+      }
+      // Eq. 4 with the right leg as the 6-dof one: [J_R  −J_L], the shared column holding both.
+      const LegJacobian J_R = ComputeLegJacobian(*model, data, Side::kRight);
+      const LegJacobian J_L = ComputeLegJacobian(*model, data, Side::kLeft);
+      EXPECT_LE((J.block<6, 5>(0, 1) - J_R.rightCols<5>()).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_LE((J.block<6, 5>(0, 6) + J_L.rightCols<5>()).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_LE((J.col(0) - (J_R.col(0) - J_L.col(0))).cwiseAbs().maxCoeff(), 1e-15);
+    }
+  }
+}
+
+TEST(JacobianTest, SharedHipYawPitchMovesBothLegsEverywhere) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  const RobotModel& model = *models.nao;
+  SolverData data(model);
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    const JointVector q = RandomJoints(model, rng);
+    UpdateKinematics(model, data, q);
+    const LegJacobian J_L = ComputeLegJacobian(model, data, Side::kLeft);
+    const LegJacobian J_R = ComputeLegJacobian(model, data, Side::kRight);
+    EXPECT_GT(J_L.col(0).norm(), 0.1);  // ≥ the hinge's unit angular part
+    EXPECT_GT(J_R.col(0).norm(), 0.1);
+    // Hinge by hinge (ignoring the coupling): each hinge moves only its own foot, and the shared
+    // columns are the sums of the two hinges' columns.
+    auto fd_hinge = [&](JointId hinge, auto value) {
+      JointVector qp = q, qm = q;
+      qp[hinge] += kStep;
+      qm[hinge] -= kStep;
+      UpdateKinematics(model, data, qp);
+      const auto vp = value(data);
+      UpdateKinematics(model, data, qm);
+      const auto vm = value(data);
+      UpdateKinematics(model, data, q);
+      return Eigen::Vector3d((vp - vm) / (2 * kStep));
+    };
+    auto p_L = [](const SolverData& d) {
+      return Eigen::Vector3d(FootPose_T(d, Side::kLeft).translation());
+    };
+    auto p_R = [](const SolverData& d) {
+      return Eigen::Vector3d(FootPose_T(d, Side::kRight).translation());
+    };
+    auto com = [](const SolverData& d) { return Com_T(d); };
+    EXPECT_LE(fd_hinge(kRHipYawPitch, p_L).norm(), 1e-9);
+    EXPECT_LE(fd_hinge(kLHipYawPitch, p_R).norm(), 1e-9);
+    EXPECT_LE((J_L.col(0).head<3>() - fd_hinge(kLHipYawPitch, p_L)).norm(), kFdTolerance);
+    EXPECT_LE((J_R.col(0).head<3>() - fd_hinge(kRHipYawPitch, p_R)).norm(), kFdTolerance);
+    const FootToFootJacobian J_RL = ComputeFootToFootJacobian(model, data);
+    EXPECT_LE(
+        (J_RL.col(0).head<3>() - (fd_hinge(kRHipYawPitch, p_R) - fd_hinge(kLHipYawPitch, p_L)))
+            .norm(),
+        kFdTolerance);
+    const ComJacobian J_com = ComputeComJacobian(model, data);
+    const Eigen::Vector3d com_L = fd_hinge(kLHipYawPitch, com),
+                          com_R = fd_hinge(kRHipYawPitch, com);
+    EXPECT_GT(com_L.norm(), 1e-4);
+    EXPECT_GT(com_R.norm(), 1e-4);
+    EXPECT_LE((J_com.col(0) - (com_L + com_R)).norm(), kFdTolerance);
+  }
+}
+
+TEST(JacobianTest, ComJacobianMatchesFiniteDifferencesForEveryRoot) {
+  Models models;
+  std::mt19937 rng(5);
+  for (const auto& model : {models.mini, models.nao}) {
+    ASSERT_TRUE(model);
+    SolverData data(*model);
+    for (int trial = 0; trial < 10; ++trial) {
+      const JointVector q = RandomJoints(*model, rng);
+      for (Root root : {Root::kTorso, Root::kLeftFoot, Root::kRightFoot}) {
+        UpdateKinematics(*model, data, q);
+        const ComJacobian J = ComputeComJacobian(*model, data, root);
+        // CoM seen from the fixed body, expressed in the torso axes at q.
+        const Eigen::Isometry3d X_T_root0 =
+            root == Root::kTorso
+                ? Eigen::Isometry3d::Identity()
+                : FootPose_T(data, root == Root::kLeftFoot ? Side::kLeft : Side::kRight);
+        auto com_in_root = [&](const SolverData& d) {
+          const Eigen::Isometry3d X_T_root =
+              root == Root::kTorso
+                  ? Eigen::Isometry3d::Identity()
+                  : FootPose_T(d, root == Root::kLeftFoot ? Side::kLeft : Side::kRight);
+          return Eigen::Vector3d(X_T_root0.linear() * (X_T_root.inverse() * Com_T(d)));
+        };
+        for (int k = 0; k < kNumCoords; ++k) {
+          UpdateKinematics(*model, data, Perturbed(*model, q, k, kStep));
+          const Eigen::Vector3d cp = com_in_root(data);
+          UpdateKinematics(*model, data, Perturbed(*model, q, k, -kStep));
+          const Eigen::Vector3d cm = com_in_root(data);
+          EXPECT_LE((J.col(k) - (cp - cm) / (2 * kStep)).cwiseAbs().maxCoeff(), kFdTolerance)
+              << "root " << static_cast<int>(root) << " coordinate " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(KinematicsTest, ComAndFeetMatchMujocoAtAnyBasePose) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  const RobotModel& model = *models.nao;
+  testing::MjModelPtr m = testing::LoadModelOrDie(testing::NaoModelPath());
+  testing::MjDataPtr d = testing::MakeDataOrDie(m.get());
+  SolverData data(model);
+  std::mt19937 rng(6);
+  for (int trial = 0; trial < 20; ++trial) {
+    const JointVector q = RandomJoints(model, rng);
+    const BasePose base = testing::RandomBase(rng);
+    mju_copy(d->qpos, m->qpos0, m->nq);
+    const Eigen::Quaterniond quat(base.R_W_torso);
+    d->qpos[0] = base.p_W_torso.x();
+    d->qpos[1] = base.p_W_torso.y();
+    d->qpos[2] = base.p_W_torso.z();
+    d->qpos[3] = quat.w();
+    d->qpos[4] = quat.x();
+    d->qpos[5] = quat.y();
+    d->qpos[6] = quat.z();
+    for (int j = 0; j < kNumJoints; ++j) {
+      d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT,
+                                        std::string(kJointNames[j]).c_str())]] = q[j];
+    }
+    mj_kinematics(m.get(), d.get());
+    mj_comPos(m.get(), d.get());
+    UpdateKinematics(model, data, q);
+    const int torso = mj_name2id(m.get(), mjOBJ_BODY, "torso");
+    const Eigen::Vector3d mj_com = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * torso);
+    EXPECT_LE((Com_W(data, base) - mj_com).norm(), 1e-12);
+    for (Side s : {Side::kLeft, Side::kRight}) {
+      const int body = mj_name2id(m.get(), mjOBJ_BODY, s == Side::kLeft ? "l_ankle" : "r_ankle");
+      const Eigen::Isometry3d X = FootPose_W(data, s, base);
+      EXPECT_LE((X.translation() - Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * body)).norm(),
+                1e-12);
+      const Eigen::Matrix3d R =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
+      EXPECT_LE((X.linear() - R).cwiseAbs().maxCoeff(), 1e-12);
+    }
+    testing::ExpectNoWarnings(d.get());
+  }
+}
+
+TEST(KinematicsTest, ComVelocityMatchesFiniteDifferenceOfMotion) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  const RobotModel& model = *models.nao;
+  SolverData data(model);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    const JointVector q0 = RandomJoints(model, rng, 0.1);
+    const BasePose base0 = testing::RandomBase(rng);
+    const Eigen::Vector3d v(u(rng), u(rng), u(rng)), w(u(rng), u(rng), u(rng));
+    JointVector qdot{};
+    for (int j = 0; j < kNumJoints; ++j) qdot[j] = u(rng);
+    auto com_at = [&](double t) {
+      JointVector q = q0;
+      for (int j = 0; j < kNumJoints; ++j) q[j] += qdot[j] * t;  // slave rate as given
+      BasePose b;
+      b.p_W_torso = base0.p_W_torso + v * t;
+      b.R_W_torso =
+          Eigen::AngleAxisd(w.norm() * t, w.normalized()).toRotationMatrix() * base0.R_W_torso;
+      UpdateKinematics(model, data, q);
+      return Com_W(data, b);
+    };
+    const double h = 1e-6;
+    const Eigen::Vector3d fd = (com_at(h) - com_at(-h)) / (2 * h);
+    UpdateKinematics(model, data, q0);
+    const Eigen::Vector3d v_com = ComVelocity_W(model, data, base0, v, w, qdot);
+    EXPECT_LE((v_com - fd).norm(), 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace safefall
