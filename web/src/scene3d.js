@@ -280,7 +280,7 @@ export class Scene3D {
   setView(name) {
     const c = this.bodyPosition(this.config_.followRootBody) ?? [0, 0, 0];
     const views = {
-      top: [0.001, 0, 2.2],
+      top: [-0.01, 0, 2.2],  // from slightly behind: robot forward = screen up, its right = screen right
       front: [1.6, 0, 0.4],
       side: [0, -1.6, 0.4],
       iso: this.config_.cameraStart_m,

@@ -1,0 +1,55 @@
+// The page loads from the real server with no console errors, builds the robot from
+// GET /api/v1/model and draws the canvas; it stays usable in a narrow window.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, launchBrowser, openViewer, screenshot, canvasStats, api, until } from './harness.mjs';
+
+let server, browser;
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('page loads without console errors and draws the robot', { timeout: 120000 }, async () => {
+  const { page, context, consoleErrors } = await openViewer(browser, server);
+  const model = await api(server, 'GET', '/api/v1/model');
+  const drawable = model.geoms.filter((g) => g.type !== 'plane' && (g.rgba?.[3] ?? 1) > 0 &&
+    !['world', ''].includes(g.body ?? '') && model.bodies.some((b) => b.name === g.body && b.parent));
+  // Every robot geom of the model became a mesh.
+  const meshes = await page.evaluate(() => window.safefall.meshCount());
+  assert.ok(meshes >= drawable.length && meshes > 0, `meshes ${meshes} < robot geoms ${drawable.length}`);
+  // The stream poses the robot: the torso stands above the floor.
+  const torso = await until(() => page.evaluate(() => window.safefall.bodyPosition('torso')), { what: 'torso pose' });
+  assert.ok(torso[2] > 0.15 && torso[2] < 0.6, `torso height ${torso[2]} m`);
+  await page.waitForTimeout(1000);
+  const stats = await canvasStats(page);
+  assert.ok(stats.width > 300 && stats.height > 200, `canvas ${stats.width}×${stats.height}`);
+  assert.ok(stats.differFraction > 0.05, `canvas nearly blank: ${JSON.stringify(stats)}`);
+  assert.ok(stats.colours > 20, `canvas has few colours: ${JSON.stringify(stats)}`);
+  // Status shows the live phase in plain text.
+  const phase = await page.textContent('#st-phase');
+  assert.match(phase, /balancing|falling|acting|fallen/);
+  assert.equal(await page.isVisible('#banner'), false);
+  await screenshot(page, 'viewer_1280x800');
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+});
+
+test('narrow window: no horizontal scrolling, controls reachable', { timeout: 120000 }, async () => {
+  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 420, height: 860 });
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 1, `page scrolls horizontally by ${overflow} px`);
+  await page.locator('#push-btn').scrollIntoViewIfNeeded();
+  assert.ok(await page.isVisible('#push-btn'));
+  const box = await page.locator('#scene').boundingBox();
+  assert.ok(box.width >= 400 && box.height >= 300, `3D view ${box.width}×${box.height}`);
+  await page.locator('#trials-panel').scrollIntoViewIfNeeded();
+  assert.ok(await page.isVisible('#track-plot'));
+  await screenshot(page, 'viewer_narrow_420');
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+});
