@@ -66,12 +66,39 @@ LegVector Step(const RobotModel& model, const SolverData& data,
     J.bottomRows<6>().setZero();
     e.tail<6>().setZero();
   }
-  // Eq. 7: Δθ = (ĴᵀĴ + λ²E)⁻¹ Ĵᵀ e.
-  Eigen::Matrix<double, kNumLegCoords, kNumLegCoords> H = J.transpose() * J;
-  H.diagonal().array() += config.lambda * config.lambda;
-  LegVector dtheta = H.llt().solve(J.transpose() * e);
+  // Eq. 7: Δθ = (ĴᵀĴ + λ²E)⁻¹ Ĵᵀ e, with joint limits by clamping: a coordinate that would
+  // leave its range is moved to the bound, its column removed and its motion taken out of the
+  // residual, then the rest is solved again (at most once per coordinate).
+  LegVector dtheta = LegVector::Zero();
+  Eigen::Matrix<double, kNumLegCoords, 1> active = Eigen::Matrix<double, kNumLegCoords, 1>::Ones();
+  for (int pass = 0; pass < kNumLegCoords; ++pass) {
+    const Matrix12x11 J_active = J * active.asDiagonal();
+    Eigen::Matrix<double, kNumLegCoords, kNumLegCoords> H = J_active.transpose() * J_active;
+    H.diagonal().array() += config.lambda * config.lambda;
+    const LegVector d = H.llt().solve(J_active.transpose() * e);
+    bool clamped = false;
+    for (int k = 0; k < kNumLegCoords; ++k) {
+      if (active[k] == 0.0) continue;
+      const double q = q_rad[model.CoordJoints()[k]];
+      const double target =
+          std::clamp(q + dtheta[k] + d[k], model.CoordLower_rad(k), model.CoordUpper_rad(k));
+      if (target != q + dtheta[k] + d[k]) {
+        const double fixed = target - q;
+        e -= J.col(k) * (fixed - dtheta[k]);
+        dtheta[k] = fixed;
+        active[k] = 0.0;
+        clamped = true;
+      }
+    }
+    if (!clamped) {
+      for (int k = 0; k < kNumLegCoords; ++k) {
+        if (active[k] != 0.0) dtheta[k] += d[k];
+      }
+      break;
+    }
+  }
   const double largest = dtheta.cwiseAbs().maxCoeff();
-  if (largest > config.max_step_rad) dtheta *= config.max_step_rad / largest;
+  if (largest > config.max_step_rad) dtheta *= config.max_step_rad / largest;  // stays in the box
   for (int k = 0; k < kNumLegCoords; ++k) {
     const JointId j = model.CoordJoints()[k];
     q_rad[j] = std::clamp(q_rad[j] + dtheta[k], model.CoordLower_rad(k), model.CoordUpper_rad(k));
