@@ -38,6 +38,10 @@ export class Interaction {
     this.canvas_ = scene.canvas;
   }
 
+  get dragging() {
+    return this.drag_ !== null;
+  }
+
   onDown_(e) {
     if (e.button !== 0 || e.target !== this.canvas_) return;
     this.down_ = { x: e.clientX, y: e.clientY, at: performance.now() };

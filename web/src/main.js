@@ -91,7 +91,11 @@ const trials = new Trials({
       cop: sample.cop ?? null,
       capture_point: sample.capture_point ?? null,
       support_polygon: sample.support_polygon ?? [],
-      controller: { predicted_heading_deg: r.trial.predicted_heading_deg ?? null, target_heading_deg: r.trial.target_heading_deg ?? null },
+      controller: {
+        predicted_heading_deg: r.trial.predicted_heading_deg ?? null,
+        default_heading_deg: r.trial.default_heading_deg ?? null,
+        target_heading_deg: r.trial.request?.controller?.target_heading_deg ?? r.trial.target_heading_deg ?? null,
+      },
       push: null,
     }, (n) => scene.bodyPosition(n));
     timePlot.setCursor(sample.t);
@@ -112,8 +116,7 @@ const trials = new Trials({
 async function loadModel() {
   const model = await httpJson('GET', '/api/v1/model');
   state.model = model;
-  const objectNames = new Set((model.objects ?? []).map((o) => o.name));
-  scene.buildFromModel(model, objectNames);
+  scene.buildFromModel(model);
   objects.set(model.objects ?? []);
   state.modelLoads += 1;
   try {
@@ -188,7 +191,7 @@ conn.on('state', onState);
 
 conn.on('event', (ev) => {
   const t = Number.isFinite(ev.time_s) ? ev.time_s : (Number.isFinite(ev.t) ? ev.t : state.latest?.time_s);
-  const extra = ev.support_action ? ` (${ev.support_action})` : (ev.action ? ` (${ev.action})` : '');
+  const extra = ev.detail ? ` (${ev.detail})` : '';
   state.events.unshift(`t = ${fmt(t, 2, 's')}: ${ev.event.replaceAll('_', ' ')}${extra}`);
   state.events.length = Math.min(state.events.length, ViewerConfig.eventLogLength);
   renderEvents();
@@ -296,7 +299,11 @@ function renderStatus() {
   const ph = $('st-phase');
   ph.textContent = phase;
   ph.dataset.phase = phase;
-  $('st-action').textContent = `${c.support_action ?? '—'}${c.inertia_shaping ? ' + inertia shaping' : ''}`;
+  // The configured action, and the one the controller chose once it acts (auto picks one).
+  const used = c.action_used && c.action_used !== 'none' && c.action_used !== c.support_action ? ` → ${c.action_used}` : '';
+  const acting = phase === 'acting' || phase === 'fallen' || phase === 'falling';
+  $('st-action').textContent = `${c.support_action ?? '—'}${acting ? used : ''}${c.inertia_shaping ? ' + inertia shaping' : ''}`;
+  $('st-default').textContent = fmtHeading(c.default_heading_deg);
   $('st-lean').textContent = fmt(s.lean_deg, 1, '°');
   $('st-predicted').textContent = fmtHeading(c.predicted_heading_deg);
   $('st-target').textContent = fmtHeading(c.target_heading_deg);
@@ -312,6 +319,14 @@ function renderStatus() {
     if (match) speed.value = match.value;
   }
   fsr.update(s.fsr_N);
+  // Objects changed elsewhere (another client, the API): follow the server.
+  if (Array.isArray(s.objects)) {
+    const key = JSON.stringify(s.objects);
+    if (key !== state.objectsKey) {
+      state.objectsKey = key;
+      if (key !== JSON.stringify(objects.objects) && !interaction.dragging) objects.set(s.objects);
+    }
+  }
 }
 
 // ---------------------------------------------------------------- push panel
@@ -489,7 +504,7 @@ objects.onChange((list) => {
 });
 $('objects-clear').addEventListener('click', () => objects.clear().catch((e) => toast(`Could not remove objects: ${e.message}`)));
 
-new Interaction($('viewport'), scene, overlays, objects, {
+const interaction = new Interaction($('viewport'), scene, overlays, objects, {
   push: (h) => push(h),
   canPlaceObject: () => $('place-objects').checked && overlays.isVisible('objects'),
   newObjectSize: () => ({ radius_m: Number($('obj-radius').value), height_m: Number($('obj-height').value) }),

@@ -25,6 +25,7 @@ export const kOverlays = [
   { key: 'capture', color: '#ae3ec9', label: 'Capture point' },
   { key: 'com', color: '#f08c00', label: 'CoM + ground projection' },
   { key: 'trace', color: '#d9480f', label: 'CoM ground trace' },
+  { key: 'default', color: '#868e96', label: 'Fall direction without action' },
   { key: 'predicted', color: '#fab005', label: 'Predicted fall direction' },
   { key: 'target', color: '#2b8a3e', label: 'Target fall direction' },
   { key: 'push', color: '#c92a2a', label: 'Push force (while acting)' },
@@ -146,6 +147,8 @@ export class Overlays {
     const zero = new THREE.Vector3();
     this.predicted_ = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), zero, L, colorOf('predicted'), 0.08, 0.05);
     this.target_ = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), zero, L * 0.85, colorOf('target'), 0.08, 0.05);
+    this.default_ = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), zero, L * 0.7, colorOf('default'), 0.07, 0.045);
+    this.groups_.default.add(this.default_);
     this.groups_.predicted.add(this.predicted_);
     this.groups_.target.add(this.target_);
 
@@ -189,6 +192,7 @@ export class Overlays {
     this.cop_.visible = false;
     this.capture_.visible = false;
     this.predicted_.visible = false;
+    this.default_.visible = false;
     this.target_.visible = false;
     this.push_.visible = false;
   }
@@ -251,19 +255,20 @@ export class Overlays {
 
     const c = s.controller ?? {};
     const origin = com ? new THREE.Vector3(com[0], com[1], 0.008) : new THREE.Vector3(0, 0, 0.008);
+    this.setArrow_(this.default_, origin.clone().setZ(0.006), c.default_heading_deg);
     this.setArrow_(this.predicted_, origin, c.predicted_heading_deg);
     this.setArrow_(this.target_, origin.clone().setZ(0.010), c.target_heading_deg);
 
     // Push arrow while a push acts: head at the pushed body, pointing toward the push heading.
     const push = s.push;
     if (push && push.active && Number.isFinite(push.heading_deg)) {
-      const at = bodyPosition(push.body ?? this.config_.pushArrowBody);
+      const at = Array.isArray(push.p_W_application) ? push.p_W_application : bodyPosition(push.body ?? this.config_.pushArrowBody);
       if (at) {
         const [dx, dy] = directionFromHeadingDeg(push.heading_deg);
         const len = this.config_.pushArrowLength_m *
           Math.max(0.4, Math.min(2.5, (push.force_N ?? this.config_.pushArrowRefForce_N) / this.config_.pushArrowRefForce_N));
         const dir = new THREE.Vector3(dx, dy, 0);
-        const z = Number.isFinite(push.height_m) ? push.height_m : at[2];
+        const z = at[2];
         const tail = new THREE.Vector3(at[0] - dx * (len + 0.06), at[1] - dy * (len + 0.06), z);
         this.push_.position.copy(tail);
         this.push_.setDirection(dir);

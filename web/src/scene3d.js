@@ -15,6 +15,7 @@ export const SceneConfig = {
   shadowMapSize_px: 2048,
   shadowHalfExtent_m: 1.5, // the light's shadow camera covers ±this around the robot
   followRootBody: 'torso',
+  floorColor: '#dfe4e8',
   cameraStart_m: [1.1, -0.9, 0.65],  // world frame, looking at the robot
   targetStart_m: [0.05, 0.0, 0.25],
 };
@@ -151,8 +152,13 @@ export class Scene3D {
   }
 
   // Builds the robot and the floor from GET /api/v1/model; replaces a previous build.
-  // skipGeomNames: names of geoms that are drawn elsewhere (objects).
-  buildFromModel(model, skipGeomNames = new Set()) {
+  // Objects (model.objects) are static cylinder geoms of the world body in the server's model;
+  // they are drawn by objects.js (editable), so matching world cylinders are skipped here.
+  buildFromModel(model) {
+    const objects = model.objects ?? [];
+    const isObjectGeom = (g) => g.type === 'cylinder' && objects.some((o) =>
+      Math.abs((g.pos?.[0] ?? 0) - o.x_m) < 2e-3 && Math.abs((g.pos?.[1] ?? 0) - o.y_m) < 2e-3 &&
+      Math.abs((g.size?.[0] ?? 0) - o.radius_m) < 2e-3);
     for (const g of this.bodyGroups.values()) g.removeFromParent();
     for (const m of this.worldMeshes) m.removeFromParent();
     this.bodyGroups.clear();
@@ -163,7 +169,8 @@ export class Scene3D {
     }
     let unsupported = 0;
     for (const geom of model.geoms ?? []) {
-      if (geom.name && skipGeomNames.has(geom.name)) continue;
+      const isWorld = worldBodies.has(geom.body);
+      if (isWorld && (isObjectGeom(geom) || (geom.name && objects.some((o) => o.name === geom.name)))) continue;
       const rgba = geom.rgba ?? [0.7, 0.7, 0.7, 1];
       if (rgba[3] === 0) continue;
       const geometry = geometryOfGeom(geom.type, geom.size, this.config_);
@@ -172,8 +179,10 @@ export class Scene3D {
         continue;
       }
       const isPlane = geom.type === 'plane';
+      // The floor's look comes from a MuJoCo texture the API does not carry: draw it light and
+      // let the grid show the metres.
       const material = isPlane
-        ? new THREE.MeshStandardMaterial({ color: colorOf(rgba), roughness: 0.95, metalness: 0 })
+        ? new THREE.MeshStandardMaterial({ color: this.config_.floorColor, roughness: 0.95, metalness: 0 })
         : new THREE.MeshStandardMaterial({
             color: colorOf(rgba),
             roughness: 0.55,
@@ -188,7 +197,7 @@ export class Scene3D {
       mesh.quaternion.set(q[1], q[2], q[3], q[0]);
       mesh.name = geom.name ?? `${geom.body}:${geom.type}`;
       mesh.userData.body = geom.body;
-      if (isPlane || worldBodies.has(geom.body)) {
+      if (isPlane || isWorld) {
         mesh.receiveShadow = true;
         mesh.castShadow = !isPlane;
         if (isPlane) mesh.position.z -= 0.001;  // keep the grid visible on top
