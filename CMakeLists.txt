@@ -55,10 +55,16 @@ safefall_library(safefall_session DIRS server/session
 safefall_library(safefall_api DIRS server/api
   LIBS safefall_session Boost::boost)
 
+# The CLI subcommands as a library (tested directly), and the thin executable over them.
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/server/app/*.cc")
-add_executable(safefall ${app_srcs})
+list(REMOVE_ITEM app_srcs "${CMAKE_SOURCE_DIR}/server/app/main.cc")
+add_library(safefall_app STATIC ${app_srcs})
+target_include_directories(safefall_app PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(safefall_app PRIVATE ${SAFEFALL_WARNINGS})
+target_link_libraries(safefall_app PUBLIC safefall_api)
+add_executable(safefall server/app/main.cc)
 target_compile_options(safefall PRIVATE ${SAFEFALL_WARNINGS})
-target_link_libraries(safefall PRIVATE safefall_api)
+target_link_libraries(safefall PRIVATE safefall_app)
 
 enable_testing()
 add_subdirectory(tests)

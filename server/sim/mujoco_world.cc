@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 namespace safefall {
 namespace {
@@ -20,7 +21,8 @@ bool AllFinite(const mjtNum* v, int n) {
 }  // namespace
 
 MujocoWorld::MujocoWorld(std::shared_ptr<const SceneModel> scene) : scene_(std::move(scene)) {
-  mju_user_warning = QuietWarning;
+  static std::once_flag quiet_once;
+  std::call_once(quiet_once, [] { mju_user_warning = QuietWarning; });
   data_ = mj_makeData(scene_->model.get());
   const mjModel* m = model();
   for (int b = scene_->robot_first_body; b < m->nbody; ++b) robot_mass_kg_ += m->body_mass[b];

@@ -102,5 +102,9 @@ class Simulation {
 // Returns false and fills *error on invalid requests or model load failure.
 [[nodiscard]] bool RunTrial(const TrialRequest& request, const std::string& model_dir,
                             TrialResult* result, SimError* error);
+// The same on an existing Simulation (reconfigured as the request says, then reset): sweep
+// workers reuse one Simulation per thread. Gives the same result as RunTrial.
+[[nodiscard]] bool RunTrialOn(Simulation& sim, const TrialRequest& request, TrialResult* result,
+                              SimError* error);
 
 }  // namespace safefall

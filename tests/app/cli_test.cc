@@ -1,0 +1,125 @@
+// The `safefall` executable as a user runs it: help, trial, bad input, sweep, shards + merge.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Run {
+  int status = -1;
+  std::string out;  // stdout + stderr
+};
+
+Run Exec(const std::string& args) {
+  const std::string cmd = std::string(SAFEFALL_BINARY) + " " + args + " 2>&1";
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string TempDir() {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("safefall-cli-" + std::to_string(::getpid()) + "-" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* c :
+       {"--help", "serve --help", "trial --help", "sweep --help", "sweep-merge --help"}) {
+    const Run r = Exec(c);
+    EXPECT_EQ(r.status, 0) << c;
+    EXPECT_NE(r.out.find("usage"), std::string::npos) << c;
+  }
+  EXPECT_EQ(Exec("frobnicate").status, 2);
+}
+
+TEST(Cli, TrialPrintsTheResult) {
+  const Run r =
+      Exec("trial --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 20, \"duration_s\": 0.3}}'");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["fell"].get<bool>());
+  EXPECT_LE(std::abs(j["fall_heading_deg"].get<double>()), 15.0);
+  EXPECT_FALSE(j["com_track"].empty());
+  EXPECT_TRUE(j.contains("objects_hit"));
+  EXPECT_TRUE(j.contains("events"));
+}
+
+TEST(Cli, BadTrialRequestNamesTheFieldAndFails) {
+  const Run r = Exec(
+      "trial --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 9000, \"duration_s\": 0.3}}'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("force_N"), std::string::npos) << r.out;
+  EXPECT_EQ(Exec("trial --json '{not json'").status, 2);
+  EXPECT_EQ(Exec("trial").status, 2);
+  EXPECT_EQ(Exec("trial --file /nonexistent.json").status, 2);
+}
+
+TEST(Cli, ModelThatFailsToLoadPrintsMujocosError) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/scene.xml")
+      << "<mujoco><worldbody><geom type=\"bogus\"/></worldbody></mujoco>";
+  std::ofstream(dir + "/nao.xml") << "<mujoco/>";
+  const Run r = Exec("trial --model-dir " + dir +
+                     " --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 20, "
+                     "\"duration_s\": 0.3}}'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("MuJoCo"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ShardedSweepMergesToTheFullSweep) {
+  const std::string dir = TempDir();
+  const std::string common =
+      " --headings 0,90,180,-90 --forces 20 --quiet --threads 2 --model-dir " SAFEFALL_MODEL_DIR;
+  ASSERT_EQ(Exec("sweep" + common + " --out " + dir + "/full.jsonl").status, 0);
+  ASSERT_EQ(Exec("sweep" + common + " --shard 0/2 --out " + dir + "/s0.jsonl").status, 0);
+  ASSERT_EQ(Exec("sweep" + common + " --shard 1/2 --out " + dir + "/s1.jsonl").status, 0);
+  const Run merge =
+      Exec("sweep-merge " + dir + "/s0.jsonl " + dir + "/s1.jsonl --out " + dir + "/merged.jsonl");
+  ASSERT_EQ(merge.status, 0) << merge.out;
+  // Same trials, same outcomes, as the unsharded sweep (lines ordered by index after merging).
+  std::ifstream full(dir + "/full.jsonl"), merged(dir + "/merged.jsonl");
+  std::map<int, nlohmann::json> a, b;
+  std::string line;
+  while (std::getline(full, line)) {
+    auto j = nlohmann::json::parse(line);
+    a[j["index"].get<int>()] = j;
+  }
+  while (std::getline(merged, line)) {
+    auto j = nlohmann::json::parse(line);
+    b[j["index"].get<int>()] = j;
+  }
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [i, j] : a) EXPECT_EQ(j["fall_heading_deg"], b[i]["fall_heading_deg"]) << i;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/merged.map.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/full.summary.json"));
+  // A missing shard is reported.
+  EXPECT_EQ(Exec("sweep-merge " + dir + "/s0.jsonl --out " + dir + "/partial.jsonl").status, 1);
+}
+
+TEST(Cli, SweepRejectsBadFlags) {
+  EXPECT_EQ(Exec("sweep --strategies fly").status, 2);
+  EXPECT_EQ(Exec("sweep --shard 3/2").status, 2);
+  EXPECT_EQ(Exec("sweep --forces 1e9").status, 2);
+  EXPECT_EQ(Exec("sweep --headings").status, 2);
+}
+
+}  // namespace
