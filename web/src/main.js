@@ -354,7 +354,10 @@ function pushFields(heading_deg) {
     release_on_trigger: $('push-release').checked,
   };
 }
+if (window.matchMedia('(max-width: 900px)').matches) $('legend-box').open = false;
+
 async function push(heading_deg) {
+  $('first-hint').classList.add('hidden');
   if (trials.replay) trials.stopReplay();
   if (heading_deg !== undefined) setPushHeading(heading_deg);
   const f = pushFields();

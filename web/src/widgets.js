@@ -149,7 +149,7 @@ export class FsrWidget {
       this.labels_[name].textContent = f === null ? '—' : f.toFixed(1);
       if (f !== null) totals[name[0]] += f;
     }
-    this.totals_.L.textContent = `left foot ${totals.L.toFixed(1)} N`;
-    this.totals_.R.textContent = `right foot ${totals.R.toFixed(1)} N`;
+    this.totals_.L.textContent = `left ${totals.L.toFixed(1)} N`;
+    this.totals_.R.textContent = `right ${totals.R.toFixed(1)} N`;
   }
 }
