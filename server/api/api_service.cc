@@ -1,0 +1,157 @@
+#include "server/api/api_service.h"
+
+#include <charconv>
+
+namespace safefall {
+namespace {
+
+using nlohmann::json;
+
+// Wraps a command outcome into a result built by `make` (on the loop thread).
+template <typename Make>
+LiveSession::Done Reply(ApiReply reply, Make make) {
+  return [reply = std::move(reply), make = std::move(make)](CommandOutcome outcome) {
+    if (!outcome.ok()) {
+      reply(ApiResult::Fail(std::move(outcome.error)));
+      return;
+    }
+    reply(ApiResult::Ok(make(outcome)));
+  };
+}
+
+}  // namespace
+
+ApiService::ApiService(ApiServiceOptions options, LiveSession* live, TrialStore* store,
+                       TrialRunner* runner)
+    : options_(std::move(options)), live_(live), store_(store), runner_(runner) {}
+
+ApiResult ApiService::Health() const {
+  return ApiResult::Ok(json{{"ok", true},
+                            {"backend", options_.backend},
+                            {"profile", live_->Config().profile.name},
+                            {"version", options_.version}});
+}
+
+ApiResult ApiService::Model() const {
+  return ApiResult::Ok(ToJson(*live_->Model(), live_->Config().objects));
+}
+
+ApiResult ApiService::State() const { return ApiResult::Ok(ToJson(*live_->LatestSnapshot())); }
+
+ApiResult ApiService::Controller() const {
+  return ApiResult::Ok(ToJson(live_->Config().controller));
+}
+
+ApiResult ApiService::Objects() const {
+  return ApiResult::Ok(ObjectsToJson(live_->Config().objects));
+}
+
+ApiResult ApiService::CurrentProfile() const {
+  return ApiResult::Ok(ToJson(live_->Config().profile));
+}
+
+ApiResult ApiService::Trials(bool full, std::size_t limit) const {
+  json list = json::array();
+  for (const auto& r : store_->List()) {
+    if (list.size() >= limit) break;
+    list.push_back(full ? ToJson(*r) : TrialSummaryToJson(*r));
+  }
+  return ApiResult::Ok(json{{"trials", std::move(list)}});
+}
+
+ApiResult ApiService::Trial(std::string_view id) const {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(id.data(), id.data() + id.size(), value);
+  if (id.empty() || ec != std::errc() || end != id.data() + id.size() || value <= 0) {
+    return ApiResult::Fail({"not_found", "no trial with id '" + std::string(id) + "'", "id"});
+  }
+  auto r = store_->Get(value);
+  if (!r) {
+    return ApiResult::Fail(
+        {"not_found", "no trial " + std::to_string(value) + " (unknown or dropped)", "id"});
+  }
+  return ApiResult::Ok(ToJson(*r));
+}
+
+void ApiService::Reset(const json& body, ApiReply reply) {
+  ResetRequest r;
+  ApiError e;
+  if (!ParseReset(body, &r, &e)) return reply(ApiResult::Fail(std::move(e)));
+  live_->Reset(r.pose, r.seed.value_or(0), Reply(std::move(reply), [](const CommandOutcome& o) {
+                 return ToJson(*o.snapshot);
+               }));
+}
+
+void ApiService::Push(const json& body, ApiReply reply) {
+  PushSpec p;
+  ApiError e;
+  if (!ParsePush(body, &p, &e)) return reply(ApiResult::Fail(std::move(e)));
+  live_->Push(std::move(p), Reply(std::move(reply), [](const CommandOutcome& o) {
+                return json{{"push_id", o.push_id}, {"applied_at_s", o.applied_at_s}};
+              }));
+}
+
+void ApiService::PutController(const json& body, ApiReply reply) {
+  ControllerPatch patch;
+  ApiError e;
+  if (!ParseControllerPatch(body, &patch, &e)) return reply(ApiResult::Fail(std::move(e)));
+  // The patch is merged on the loop thread, onto the config in force at that moment.
+  live_->UpdateController(
+      [patch](const FallControllerConfig& current) { return ApplyControllerPatch(patch, current); },
+      Reply(std::move(reply), [](const CommandOutcome& o) { return ToJson(o.controller); }));
+}
+
+void ApiService::PutObjects(const json& body, ApiReply reply) {
+  std::vector<ObjectSpec> objects;
+  ApiError e;
+  if (!ParseObjects(body, &objects, &e)) return reply(ApiResult::Fail(std::move(e)));
+  live_->SetObjects(std::move(objects), Reply(std::move(reply), [](const CommandOutcome& o) {
+                      return ObjectsToJson(o.objects);
+                    }));
+}
+
+void ApiService::Sim(const json& body, ApiReply reply) {
+  SimCommand c;
+  ApiError e;
+  if (!ParseSimCommand(body, &c, &e)) return reply(ApiResult::Fail(std::move(e)));
+  live_->Control(c, Reply(std::move(reply), [](const CommandOutcome& o) { return ToJson(o.sim); }));
+}
+
+void ApiService::PutProfile(const json& body, ApiReply reply) {
+  Profile p;
+  ApiError e;
+  if (!ParseProfile(body, &p, &e)) return reply(ApiResult::Fail(std::move(e)));
+  live_->SetProfile(std::move(p), Reply(std::move(reply),
+                                        [](const CommandOutcome& o) { return ToJson(o.profile); }));
+}
+
+void ApiService::RunTrial(const json& body, ApiReply reply) {
+  TrialRequest r;
+  ApiError e;
+  if (!ParseTrialRequest(body, options_.trial_defaults, &r, &e)) {
+    return reply(ApiResult::Fail(std::move(e)));
+  }
+  auto shared_reply = std::make_shared<ApiReply>(std::move(reply));
+  const bool queued = runner_->Submit(
+      std::move(r), [shared_reply](std::shared_ptr<const TrialResult> result, SimError error) {
+        if (!result) return (*shared_reply)(ApiResult::Fail(std::move(error)));
+        (*shared_reply)(ApiResult::Ok(ToJson(*result)));
+      });
+  if (!queued) {
+    (*shared_reply)(ApiResult::Fail(
+        {"conflict", "too many trials running or queued; retry when one finishes", ""}));
+  }
+}
+
+void ApiService::Dispatch(std::string_view op, const json& body, ApiReply reply) {
+  if (op == "reset") return Reset(body, std::move(reply));
+  if (op == "push") return Push(body, std::move(reply));
+  if (op == "controller") return PutController(body, std::move(reply));
+  if (op == "objects") return PutObjects(body, std::move(reply));
+  if (op == "sim") return Sim(body, std::move(reply));
+  if (op == "profile") return PutProfile(body, std::move(reply));
+  if (op == "trial") return RunTrial(body, std::move(reply));
+  reply(ApiResult::Fail({"bad_request", "unknown op '" + std::string(op) + "'", "op"}));
+}
+
+}  // namespace safefall

@@ -1,0 +1,55 @@
+// Internal to server/api: one HTTP/1.1 connection. Reads one request at a time (body ≤
+// body_limit_bytes → 413, headers ≤ header_limit_bytes → 431, whole request within
+// http_idle_timeout_s), routes /api/v1/* to ApiService, serves static files from the web root,
+// and hands WebSocket upgrades of /api/v1/ws (after the Origin and token checks) to WsSession.
+#pragma once
+
+#include <boost/beast/http.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "server/api/server_context.h"
+
+namespace safefall {
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  using Request = boost::beast::http::request<boost::beast::http::string_body>;
+  using Response = boost::beast::http::response<boost::beast::http::string_body>;
+
+  HttpSession(tcp::socket&& socket, ApiServer::Impl& server);
+  ~HttpSession();
+  void Run();
+  // Any thread: finish the response in progress (if any), then close.
+  void Shutdown();
+  void ForceClose();
+
+ private:
+  void DoRead();
+  void OnRead(beast::error_code ec, std::size_t bytes);
+  void Handle(Request request);
+  void HandleApi(const Request& request, const std::string& path);
+  void HandleStatic(const Request& request, const std::string& path);
+  void Upgrade(Request request, const std::string& path);
+  bool CheckMutationAllowed(const Request& request);
+  void RunMutation(const Request& request, void (ApiService::*op)(const nlohmann::json&, ApiReply));
+  void SendJson(int status, std::string body, bool head = false);
+  void SendError(const ApiError& error, bool close = false, int status = 0);
+  void Send(Response response);
+  void OnWrite(bool close, beast::error_code ec, std::size_t bytes);
+  void DoClose();
+
+  beast::tcp_stream stream_;
+  ApiServer::Impl& server_;
+  beast::flat_buffer buffer_;
+  std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+  std::shared_ptr<Response> response_;
+  bool busy_ = false;         // a request is being handled or its response written
+  bool close_after_ = false;  // shutdown requested
+  bool keep_alive_ = true;    // of the request being handled
+  unsigned version_ = 11;
+  std::string allow_;  // Allow header for 405
+};
+
+}  // namespace safefall

@@ -1,0 +1,194 @@
+// `safefall serve`: the live simulation (LiveSession loop thread), the headless trial workers
+// (TrialRunner) and the HTTP/WebSocket API (ApiServer, on this thread) until SIGINT/SIGTERM.
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "server/api/api_server.h"
+#include "server/api/api_service.h"
+#include "server/api/json_codec.h"
+#include "server/api/security.h"
+#include "server/app/commands.h"
+#include "server/session/live_session.h"
+#include "server/session/trial_runner.h"
+#include "server/session/trial_store.h"
+
+namespace safefall {
+namespace {
+
+constexpr const char* kServeUsage =
+    "usage: safefall serve [options]\n"
+    "\n"
+    "Runs the live NAO simulation with the HTTP/WebSocket API (docs/api.md) and the browser\n"
+    "viewer on one port.\n"
+    "\n"
+    "options:\n"
+    "  --host ADDR         address to bind (default 127.0.0.1; a non-loopback address needs "
+    "--token)\n"
+    "  --port N            TCP port, 0 = any free one (default 8080)\n"
+    "  --token T           require 'Authorization: Bearer T' on POST/PUT and ?token=T on the "
+    "WebSocket\n"
+    "  --web-root DIR      static files of the viewer (default: the source tree's web/)\n"
+    "  --backend NAME      sim (default); nao and fake_nao are not available in this build\n"
+    "  --profile NAME      ideal (default) or nao_hardware\n"
+    "  --max-trials N      trial results kept in memory, most recent first (default 100)\n"
+    "  --trial-workers N   threads for POST /api/v1/trials (default 1)\n"
+    "  --model-dir DIR     directory with scene.xml and nao.xml (default: models/nao)\n"
+    "  --objects JSON|none objects of the live scene, e.g. '[{\"name\":\"vase\",\"x_m\":0.35,"
+    "\"y_m\":0,\"radius_m\":0.06}]'\n"
+    "                      (default: one cylinder 'object0' 0.35 m in front of the robot)\n"
+    "  --paused            start with the simulation paused\n"
+    "  -h, --help          this text\n";
+
+constexpr const char* kDefaultObjects =
+    R"({"objects":[{"name":"object0","x_m":0.35,"y_m":0.0,"radius_m":0.06,"height_m":0.3}]})";
+
+int UsageError(const std::string& message) {
+  std::fprintf(stderr, "safefall serve: %s\n(see safefall serve --help)\n", message.c_str());
+  return 2;
+}
+
+bool ParseInt(std::string_view text, long lo, long hi, long* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const std::string s(text);
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (end != s.c_str() + s.size() || v < lo || v > hi) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+int RunServeCommand(int argc, char** argv) {
+  ApiServerOptions server_options;
+  server_options.handle_signals = true;
+  std::string backend = "sim";
+  std::string profile_name = "ideal";
+  std::string model_dir = SAFEFALL_MODEL_DIR;
+  std::string objects_text = kDefaultObjects;
+  long max_trials = static_cast<long>(TrialStore::kDefaultCapacity);
+  long trial_workers = 1;
+  bool paused = false;
+
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(kServeUsage, stdout);
+      return 0;
+    }
+    if (arg == "--paused") {
+      paused = true;
+      continue;
+    }
+    // Every other option takes a value: "--name value" or "--name=value".
+    std::string name(arg), value;
+    const std::size_t eq = name.find('=');
+    if (name.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    } else if (name.rfind("--", 0) == 0) {
+      if (i + 1 >= argc) return UsageError(name + " needs a value");
+      value = argv[++i];
+    } else {
+      return UsageError("unexpected argument '" + name + "'");
+    }
+    long n = 0;
+    if (name == "--host") {
+      if (value.empty()) return UsageError("--host needs an address");
+      server_options.host = value;
+    } else if (name == "--port") {
+      if (!ParseInt(value, 0, 65535, &n)) return UsageError("--port must be an integer 0-65535");
+      server_options.port = static_cast<std::uint16_t>(n);
+    } else if (name == "--token") {
+      if (value.empty()) return UsageError("--token must not be empty");
+      server_options.token = value;
+    } else if (name == "--web-root") {
+      server_options.web_root = value;
+    } else if (name == "--backend") {
+      backend = value;
+    } else if (name == "--profile") {
+      profile_name = value;
+    } else if (name == "--max-trials") {
+      if (!ParseInt(value, 1, 100000, &n)) return UsageError("--max-trials must be 1-100000");
+      max_trials = n;
+    } else if (name == "--trial-workers") {
+      if (!ParseInt(value, 1, 64, &n)) return UsageError("--trial-workers must be 1-64");
+      trial_workers = n;
+    } else if (name == "--model-dir") {
+      model_dir = value;
+    } else if (name == "--objects") {
+      objects_text = value == "none" ? std::string(R"({"objects":[]})")
+                                     : std::string(R"({"objects":)") + value + "}";
+    } else {
+      return UsageError("unknown option '" + name + "'");
+    }
+  }
+
+  if (backend == "nao" || backend == "fake_nao") {
+    return UsageError("--backend " + backend + " is not available in this build");
+  }
+  if (backend != "sim") return UsageError("--backend must be sim, nao or fake_nao");
+  Profile profile;
+  if (!Profile::FromName(profile_name, profile)) {
+    return UsageError("--profile must be ideal or nao_hardware");
+  }
+  std::string error;
+  if (!CheckBindSecurity(server_options.host, server_options.token, &error)) {
+    return UsageError(error);
+  }
+  std::vector<ObjectSpec> objects;
+  {
+    nlohmann::json body;
+    ApiError e;
+    if (!ParseJsonBody(objects_text, &body, &e) || !ParseObjects(body, &objects, &e)) {
+      return UsageError("--objects: " + e.message);
+    }
+  }
+
+  TrialStore store(static_cast<std::size_t>(max_trials));
+  LiveSessionOptions live_options;
+  live_options.sim.model_dir = model_dir;
+  live_options.sim.profile = profile;
+  live_options.sim.objects = objects;
+  live_options.backend = backend;
+  live_options.start_paused = paused;
+  std::unique_ptr<LiveSession> live = LiveSession::Create(live_options, &store, &error);
+  if (!live) {
+    std::fprintf(stderr, "safefall serve: cannot load the model from %s: %s\n", model_dir.c_str(),
+                 error.c_str());
+    return 1;
+  }
+  TrialRunnerOptions runner_options;
+  runner_options.model_dir = model_dir;
+  runner_options.worker_threads = static_cast<int>(trial_workers);
+  TrialRunner runner(runner_options, &store);
+
+  ApiServiceOptions service_options;
+  service_options.backend = backend;
+  service_options.trial_defaults.profile = profile;
+  ApiService service(service_options, live.get(), &store, &runner);
+  int status = 0;
+  {
+    ApiServer server(server_options, &service);
+    if (!server.Listen(&error)) {
+      std::fprintf(stderr, "safefall serve: %s\n", error.c_str());
+      return 1;
+    }
+    live->Start();
+    std::string shown = server_options.host;
+    if (shown.find(':') != std::string::npos && shown.front() != '[') shown = "[" + shown + "]";
+    std::printf("safefall serve: listening on http://%s:%u/ (API under /api/v1/, Ctrl-C to stop)\n",
+                shown.c_str(), static_cast<unsigned>(server.port()));
+    std::fflush(stdout);
+    server.Run();  // returns after the graceful shutdown
+    runner.Stop();
+    live->Stop();
+  }
+  std::fputs("safefall serve: stopped\n", stderr);
+  return status;
+}
+
+}  // namespace safefall

@@ -1,0 +1,166 @@
+// The live simulation (DESIGN §2 *Threads*): one Simulation ticking on its own loop thread,
+// paced to wall clock × speed. Other threads talk to it only through a command mailbox (each
+// command gets exactly one reply) and read its state only as an immutable published Snapshot.
+//
+// Reads: commands from any thread (Reset, Push, UpdateController, SetObjects, SetProfile,
+// Control). Writes: `std::shared_ptr<const Snapshot>` at publish_rate_hz (and right after every
+// accepted command), SessionEvents to the event sink, finished live trials (source "live") to
+// the TrialStore. Params: LiveSessionOptions.
+//
+// Pacing: each loop iteration advances the simulation to sim_anchor + (now − wall_anchor)·speed,
+// stepping for at most one publish period of wall time; when the simulation lags by more than
+// max_lag_s (the machine is too slow) the anchors are rebased, so it never "fast-forwards" to
+// catch up. The loop sleeps (sleep_until on a condition variable) until the next publish time or
+// the next command.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "server/session/session_types.h"
+#include "server/session/trial_store.h"
+#include "server/sim/simulation.h"
+
+namespace safefall {
+
+struct LiveSessionOptions {
+  SimulationOptions sim;
+  std::string backend = "sim";     // Snapshot::backend
+  double publish_rate_hz = 120.0;  // the maximum stream rate (API.md subscribe ≤ 120 Hz)
+  double max_lag_s = 0.1;          // sim lag behind the wall-clock target before rebasing
+  double rtf_window_s = 1.0;       // window of the real-time-factor measurement
+  std::size_t max_mailbox = 256;   // queued commands; beyond it commands get "conflict"
+  bool start_paused = false;
+};
+
+// Loop statistics (all read without stopping the loop).
+struct LoopStats {
+  double real_time_factor = 0.0;  // sim seconds per wall second over the last window (running)
+  std::uint64_t control_steps = 0;
+  std::uint64_t publishes = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t rebases = 0;      // times the loop gave up catching up (overload)
+  double max_step_burst_s = 0.0;  // longest wall time spent stepping in one iteration
+};
+
+// Everything a GET of the configuration needs, consistent with the latest reply.
+struct LiveConfig {
+  FallControllerConfig controller;
+  std::vector<ObjectSpec> objects;
+  Profile profile;
+  std::string pose;
+  SimStatus sim;
+};
+
+class LiveSession {
+ public:
+  using Done = std::function<void(CommandOutcome outcome)>;
+  using EventSink = std::function<void(const SessionEvent& event)>;
+  // Called on the loop thread after each publish; keep it cheap (e.g. post a notification).
+  using SnapshotSink = std::function<void()>;
+  // Maps the current controller config to the new one (runs on the loop thread).
+  using ControllerUpdate = std::function<FallControllerConfig(const FallControllerConfig&)>;
+
+  // Creates the simulation (model load); nullptr and *error on failure. `store` must outlive
+  // the session. Call Start() to run the loop.
+  static std::unique_ptr<LiveSession> Create(const LiveSessionOptions& options, TrialStore* store,
+                                             std::string* error);
+  ~LiveSession();  // Stop()
+  LiveSession(const LiveSession&) = delete;
+  LiveSession& operator=(const LiveSession&) = delete;
+
+  // Thread-safe (any time). Both are called on the loop thread, under a lock: once a setter
+  // returns, the previous sink is no longer running and will not be called again.
+  void SetEventSink(EventSink sink);
+  void SetSnapshotSink(SnapshotSink sink);
+
+  void Start();
+  // Stops and joins the loop; queued commands are answered with backend_unavailable.
+  void Stop();
+
+  // Commands: thread-safe and non-blocking. `done` is called exactly once, on the loop thread
+  // (or on the calling thread when the mailbox refuses the command). A rejected command changes
+  // nothing. Every outcome carries the pacing state after the command (outcome.sim).
+  void Reset(std::string pose, std::uint64_t seed, Done done);  // outcome.snapshot
+  void Push(PushSpec push, Done done);                          // outcome.push_id, applied_at_s
+  void UpdateController(ControllerUpdate update, Done done);    // outcome.controller
+  void SetObjects(std::vector<ObjectSpec> objects, Done done);  // outcome.objects
+  void SetProfile(Profile profile, Done done);                  // outcome.profile
+  void Control(SimCommand command, Done done);                  // step needs paused (conflict)
+
+  // The latest published state (never null after Create).
+  std::shared_ptr<const Snapshot> LatestSnapshot() const;
+  LiveConfig Config() const;
+  // The scene description (refreshed after SetObjects).
+  std::shared_ptr<const Simulation::ModelInfo> Model() const;
+  LoopStats Stats() const;
+  const LiveSessionOptions& options() const { return options_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  using Command = std::function<void(Simulation&, CommandOutcome&)>;
+  struct Queued {
+    Command run;
+    Done done;
+  };
+
+  LiveSession(const LiveSessionOptions& options, std::unique_ptr<Simulation> sim,
+              TrialStore* store);
+  void Enqueue(Command run, Done done);
+  void LoopMain();
+  void RunCommands();
+  void StepToWallClock();
+  void Publish();
+  void Rebase();
+  void CollectFinishedTrial();
+  void OnSimEvent(const TrialEvent& event);
+  void Emit(SessionEvent event);
+  void UpdateConfigCopy();
+
+  const LiveSessionOptions options_;
+  std::unique_ptr<Simulation> sim_;  // loop thread only (after Start)
+  TrialStore* const store_;
+  std::mutex sink_mutex_;
+  EventSink event_sink_;
+  SnapshotSink snapshot_sink_;
+
+  // Mailbox.
+  mutable std::mutex mailbox_mutex_;
+  std::condition_variable mailbox_cv_;
+  std::deque<Queued> mailbox_;
+  bool stopping_ = false;
+  bool started_ = false;
+  std::thread thread_;
+
+  // Loop-thread state.
+  bool paused_ = false;
+  double speed_ = 1.0;
+  Clock::time_point wall_anchor_;
+  double sim_anchor_s_ = 0.0;
+  Clock::time_point next_publish_;
+  FallPhase last_phase_ = FallPhase::kBalancing;
+  bool sim_reported_fallen_ = false;
+  bool model_dirty_ = false;  // DescribeModel() must be refreshed (objects/profile rebuilt)
+  Clock::time_point rtf_wall_start_;
+  double rtf_window_sim_s_ = 0.0;    // sim seconds stepped in the current window
+  double rtf_running_wall_s_ = 0.0;  // wall time spent unpaused in the current window
+  Clock::time_point last_iteration_;
+
+  // Published state.
+  mutable std::mutex publish_mutex_;
+  std::shared_ptr<const Snapshot> latest_;
+  LiveConfig config_;
+  std::shared_ptr<const Simulation::ModelInfo> model_;
+  LoopStats stats_;
+};
+
+}  // namespace safefall
