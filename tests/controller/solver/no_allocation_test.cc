@@ -1,0 +1,201 @@
+// Proof that the per-tick solver calls never touch the heap (STYLE 9): this test binary replaces
+// the global operator new/delete and interposes malloc/calloc/realloc/aligned allocation (glibc
+// __libc_* entry points, so MuJoCo's C allocations are seen too) with counting forwarders.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <new>
+#include <random>
+#include <vector>
+
+#include "controller/solver/balance_state.h"
+#include "controller/solver/inertia.h"
+#include "controller/solver/inverse_kinematics.h"
+#include "controller/solver/kinematics.h"
+#include "controller/solver/support.h"
+#include "controller/solver/support_polygon.h"
+#include "solver_test_util.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void Count() {
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) {
+  Count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  Count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  Count();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  Count();
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? ENOMEM : 0;
+}
+void free(void* p) { __libc_free(p); }
+}
+
+void* operator new(std::size_t size) {
+  Count();
+  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  Count();
+  if (void* p = __libc_memalign(static_cast<std::size_t>(align), size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+
+namespace safefall {
+namespace {
+
+class CountingScope {
+ public:
+  CountingScope() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~CountingScope() { g_counting = false; }
+  long Count() const { return g_allocations.load(); }
+};
+
+TEST(SolverNoAllocationTest, CounterSeesNewAndMalloc) {  // the hooks are live: this test can fail
+  long seen = 0;
+  {
+    CountingScope scope;
+    std::vector<int>* v = new std::vector<int>(100);
+    void* (*volatile alloc)(std::size_t) = &std::malloc;
+    void* p = alloc(64);
+    seen = scope.Count();
+    std::free(p);
+    delete v;
+  }
+  EXPECT_GE(seen, 3);  // the vector object, its buffer, the malloc
+  // MuJoCo's own C allocations (mj_makeData → mju_malloc) are seen as well.
+  auto model = testing::LoadOrFail(RobotModel::Load(testing::NaoModelPath()));
+  ASSERT_TRUE(model);
+  long mujoco = 0;
+  {
+    CountingScope scope;
+    const SolverData data(*model);
+    mujoco = scope.Count();
+  }
+  EXPECT_GE(mujoco, 1);
+}
+
+TEST(SolverNoAllocationTest, PerTickCallsDoNotAllocate) {
+  auto model = testing::LoadOrFail(RobotModel::Load(testing::NaoModelPath()));
+  ASSERT_TRUE(model);
+  SolverData data(*model);  // allocation happens here, once
+  std::mt19937 rng(51);
+  const JointVector q_random = testing::RandomJoints(*model, rng);
+  const BasePose base = testing::RandomBase(rng);
+  JointVector qdot{};
+  qdot.fill(0.1);
+  FsrForces fsr{};
+  fsr.fill(3.0);
+  std::array<Eigen::Vector2d, 30> contacts;
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    contacts[i] = Eigen::Vector2d(std::cos(i), std::sin(2.0 * i));
+  UpdateKinematics(*model, data, model->StandJoints_rad());
+  InverseKinematicsTarget target;
+  target.stance = Side::kLeft;
+  target.X_S_swing = SwingInStance(data, Side::kLeft);
+  target.X_S_swing.translation() += Eigen::Vector3d(0.05, -0.03, 0.0);
+  target.X_S_torso = TorsoInFoot(data, Side::kLeft);
+  const InverseKinematicsConfig ik_config;
+  BalanceInput in;
+  in.q_rad = q_random;
+  in.base = base;
+  in.has_velocity = true;
+  in.qdot_rad_s = qdot;
+  in.has_fsr = true;
+  in.fsr_N = fsr;
+  BalanceState out;
+  double sink = 0.0;
+
+  for (int pass = 0; pass < 2; ++pass) {  // pass 0 warms up lazily initialised library state
+    CountingScope scope;
+    UpdateKinematics(*model, data, q_random);
+    sink += ComputeLegJacobian(*model, data, Side::kLeft).sum();
+    sink += ComputeLegJacobian(*model, data, Side::kRight).sum();
+    sink += ComputeFootToFootJacobian(*model, data).sum();
+    for (Root root : {Root::kTorso, Root::kLeftFoot, Root::kRightFoot}) {
+      sink += ComputeComJacobian(*model, data, root).sum();
+      sink +=
+          RotateInertiaJacobian(base.R_W_torso, ComputeInertiaJacobian(*model, data, root)).sum();
+    }
+    sink +=
+        ComVelocity_W(*model, data, base, Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones(), qdot)
+            .sum();
+    sink += InertiaAboutPoint(CentroidalInertia_T(data), data.mass_kg, Com_T(data),
+                              Eigen::Vector3d::Zero())
+                .sum();
+    sink += ComputeCop(*model, data, base, fsr).p_W.sum();
+    sink += CapturePoint_W(Com_W(data, base), Eigen::Vector3d::Ones(), 0.0).sum();
+    const SupportPolygon feet = SupportPolygonFromFeet_W(*model, data, base, {true, true});
+    sink += feet.SignedDistance(Eigen::Vector2d::Zero());
+    sink += feet.LeadingEdge(feet.Centroid(), Eigen::Vector2d(1, 1)).point.sum();
+    SupportPolygon hull;
+    sink += hull.SetConvexHull(contacts) ? hull.Area_m2() : 0.0;
+    JointVector q = model->StandJoints_rad();
+    UpdateKinematics(*model, data, q);
+    sink += InverseKinematicsStep(*model, data, target, ik_config, q).sum();
+    q = model->StandJoints_rad();
+    const InverseKinematicsResult r = SolveInverseKinematics(*model, data, target, ik_config, q);
+    sink += r.iterations;
+    ComputeBalanceState(*model, data, in, {}, out);
+    in.contact_points_W = contacts;
+    ComputeBalanceState(*model, data, in, {}, out);
+    in.contact_points_W = {};
+    sink += out.capture_point_W.sum();
+    const long count = scope.Count();
+    if (pass == 0) std::cout << "allocations in the warm-up pass: " << count << "\n";
+    if (pass == 1) {
+      EXPECT_EQ(count, 0) << "heap allocations in the per-tick solver calls";
+    }
+  }
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace safefall
