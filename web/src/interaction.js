@@ -51,7 +51,13 @@ export class Interaction {
       const hits = this.scene_.pick(e, this.objects_.group);
       if (hits.length) {
         const name = hits[0].object.userData.objectName;
-        this.startDrag_(e, { kind: 'object', name });
+        const o = this.objects_.objects.find((q) => q.name === name);
+        const grab = this.scene_.pointOnPlane(e, 0);
+        if (o && grab) {
+          // Keep the offset between the grab point and the centre while dragging.
+          this.startDrag_(e, { kind: 'object', name, offset: [o.x_m - grab[0], o.y_m - grab[1]] });
+          return;
+        }
         return;
       }
     }
@@ -76,8 +82,9 @@ export class Interaction {
       return;
     }
     if (d.kind === 'object') {
-      const p = this.scene_.pointOnPlane(e, 0);
-      if (p) {
+      const q = this.scene_.pointOnPlane(e, 0);
+      if (q) {
+        const p = [q[0] + d.offset[0], q[1] + d.offset[1]];
         d.to = p;
         this.objects_.preview(d.name, p[0], p[1]);
         this.showHint_(e, `${d.name}: x ${p[0].toFixed(2)} m, y ${p[1].toFixed(2)} m`);

@@ -587,6 +587,7 @@ window.safefall = {
     return r ? { id: r.trial.id, t: r.t, t0: r.t0, t1: r.t1, playing: r.playing, hasFrames: r.frames.length > 0 } : null;
   },
   bodyPosition: (name) => scene.bodyPosition(name),
+  screenOf: (p_W) => scene.screenOf(p_W),
   replayMarker: () => overlays.replayMarker.position.toArray(),
   meshCount: () => { let n = 0; scene.robot.traverse((o) => { if (o.isMesh) n++; }); return n; },
   trialIds: () => trials.list.map((t) => t.id),

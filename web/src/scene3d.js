@@ -331,6 +331,13 @@ export class Scene3D {
     return [p.x, -p.z, p.y];
   }
 
+  // Client (CSS pixel) coordinates of a world point.
+  screenOf(p_W) {
+    const v = this.toThree_(p_W).project(this.camera);
+    const r = this.canvas.getBoundingClientRect();
+    return { x: r.left + ((v.x + 1) / 2) * r.width, y: r.top + ((1 - v.y) / 2) * r.height };
+  }
+
   render() {
     this.controls.update();
     // Keep the shadow camera around the orbit target.

@@ -58,6 +58,8 @@ test('strategy panel changes reach GET /api/v1/controller', { timeout: 120000 },
 });
 
 test('Push button makes the robot fall and the status shows the fall heading', { timeout: 180000 }, async () => {
+  // No support action, no inertia shaping: the robot falls where the push sends it.
+  await api(server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, enabled: true });
   const { page, context, consoleErrors } = await openViewer(browser, server);
   await page.click('[data-pose=stand]');
   await until(async () => (await api(server, 'GET', '/api/v1/state')).controller?.phase === 'balancing',

@@ -53,3 +53,37 @@ test('narrow window: no horizontal scrolling, controls reachable', { timeout: 12
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
+
+test('click the floor places an object, dragging moves it (objects op)', { timeout: 120000 }, async () => {
+  const { page, context, consoleErrors } = await openViewer(browser, server);
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await until(() => page.evaluate(() => document.getElementById('object-list').textContent.includes('No objects')),
+    { what: 'empty object list in the page' });
+  await page.click('#view-buttons [data-view=top]');
+  await page.uncheck('#follow');
+  await page.waitForTimeout(400);
+  // Top view: the screen's up is +x. Click 60 px above the robot: in front of it.
+  const box = await page.locator('#scene').boundingBox();
+  const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+  await page.mouse.click(cx, cy - 110);
+  const placed = await until(async () => {
+    const o = (await api(server, 'GET', '/api/v1/objects')).objects;
+    return o.length === 1 ? o[0] : null;
+  }, { what: 'one object on the server' });
+  assert.ok(placed.x_m > 0.05 && Math.abs(placed.y_m) < 0.1, `object at ${placed.x_m}, ${placed.y_m}`);
+  // Drag it to the robot's right (screen right).
+  const from = await page.evaluate((p) => window.safefall.screenOf(p), [placed.x_m, placed.y_m, placed.height_m]);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(from.x + 60, from.y, { steps: 5 });
+  await page.mouse.up();
+  const moved = await until(async () => {
+    const o = (await api(server, 'GET', '/api/v1/objects')).objects;
+    return o.length === 1 && o[0].y_m < placed.y_m - 0.03 ? o[0] : null;
+  }, { what: 'object moved to the right' });
+  assert.ok(Math.abs(moved.x_m - placed.x_m) < 0.05, `x changed from ${placed.x_m} to ${moved.x_m}`);
+  await screenshot(page, 'objects_top_view');
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+});
