@@ -8,7 +8,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "safefall " SAFEFALL_VERSION " - NAO direction-changing fall control in MuJoCo\n"
+    "safefall " SAFEFALL_VERSION
+    " - NAO direction-changing fall control in MuJoCo\n"
     "\n"
     "usage: safefall <command> [options]     (safefall <command> --help for details)\n"
     "\n"
