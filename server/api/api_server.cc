@@ -252,8 +252,8 @@ bool ApiServer::Listen(std::string* error) {
         if (e) return;
         if (++impl->signals_seen == 1) {
           std::fputs("safefall: shutting down (again to force)\n", stderr);
+          impl->signals.async_wait(Waiter{impl});  // before BeginShutdown, which may cancel it
           impl->BeginShutdown();
-          impl->signals.async_wait(Waiter{impl});
         } else {
           impl->ForceCloseAll();
           impl->ioc.stop();

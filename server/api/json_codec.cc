@@ -22,7 +22,7 @@ constexpr double kRoundForce = 1e3;
 
 double Round(double x, double scale = kRoundFine) {
   if (!std::isfinite(x)) return 0.0;  // never emit NaN/Inf (they are not JSON)
-  return std::round(x * scale) / scale;
+  return std::round(x * scale) / scale + 0.0;  // + 0.0: no "-0.0" in the output
 }
 
 json OptNumber(const std::optional<double>& x, double scale = kRoundFine) {
