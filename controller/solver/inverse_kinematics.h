@@ -78,7 +78,8 @@ LegVector InverseKinematicsStep(const RobotModel& model, const SolverData& data,
                                 const InverseKinematicsConfig& config, JointVector& q_rad);
 
 // Iterates UpdateKinematics + InverseKinematicsStep until converged or max_iterations. q_rad is
-// the start on entry and the result on exit (within the joint ranges either way).
+// the start on entry (first clamped to the joint ranges, coupling applied) and the result on exit
+// (within the joint ranges either way). Only the leg joints change.
 [[nodiscard]] InverseKinematicsResult SolveInverseKinematics(const RobotModel& model,
                                                              SolverData& data,
                                                              const InverseKinematicsTarget& target,
