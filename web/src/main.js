@@ -383,6 +383,8 @@ const dial = new HeadingDial($('target-dial'), (v) => {
   $('target-heading').value = String(v);
   sendController();
 });
+dial.setEnabled(!$('target-none').checked);
+$('target-heading').disabled = $('target-none').checked;
 function setControllerPanel(cfg) {
   if (!cfg) return;
   state.controller = cfg;

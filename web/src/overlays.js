@@ -169,6 +169,24 @@ export class Overlays {
     this.replayGroup.visible = false;
     this.group.add(this.replayGroup);
 
+    // Markers on the floor sit under the soles: draw the overlays on top of the robot so that the
+    // support polygon, CoP and capture point stay visible (objects stay solid, depth-tested).
+    for (const [key, g] of Object.entries(this.groups_)) {
+      if (key === 'objects') continue;
+      g.traverse((o) => {
+        if (!o.material) return;
+        o.material.depthTest = false;
+        o.material.transparent = true;
+        o.renderOrder = key === 'support' ? 20 : 21;
+      });
+    }
+    this.replayGroup.traverse((o) => {
+      if (!o.material) return;
+      o.material.depthTest = false;
+      o.material.transparent = true;
+      o.renderOrder = 22;
+    });
+
     this.visible_ = {};
     for (const o of kOverlays) this.setVisible(o.key, true);
     this.hideDynamic_();
