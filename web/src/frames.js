@@ -47,12 +47,18 @@ export function headingName(heading_deg) {
 }
 
 // Formats a number with a unit, or an em dash for null/undefined/NaN.
+// toFixed without "-0.0".
+function fixed(value, digits) {
+  const t = value.toFixed(digits);
+  return /^-0\.?0*$/.test(t) ? t.slice(1) : t;
+}
+
 export function fmt(value, digits, unit) {
   if (value === null || value === undefined || !Number.isFinite(value)) return '—';
-  return unit ? `${value.toFixed(digits)} ${unit}` : value.toFixed(digits);
+  return unit ? `${fixed(value, digits)} ${unit}` : fixed(value, digits);
 }
 
 export function fmtHeading(heading_deg) {
   if (heading_deg === null || heading_deg === undefined || !Number.isFinite(heading_deg)) return '—';
-  return `${heading_deg.toFixed(1)}° (${headingName(heading_deg)})`;
+  return `${fixed(heading_deg, 1)}° (${headingName(heading_deg)})`;
 }

@@ -7,6 +7,7 @@
 // Parameters: PlotConfig below.
 
 import uPlot from 'uplot';
+import { fmt } from './frames.js';
 
 export const PlotConfig = {
   liveWindow_s: 12,
@@ -160,7 +161,7 @@ export class TrackPlot {
       .slice(0, this.config_.maxTrialsShown)
       .map((t) => {
         const key = strategyKey(t);
-        const heading = Number.isFinite(t.fall_heading_deg) ? ` → ${t.fall_heading_deg.toFixed(0)}°` : '';
+        const heading = Number.isFinite(t.fall_heading_deg) ? ` → ${fmt(t.fall_heading_deg, 0)}°` : '';
         return {
           label: `#${t.id} ${key}${heading}`,
           color: strategyColor(key),
