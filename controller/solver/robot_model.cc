@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include "controller/joint_speed_limits.h"
+
 namespace safefall {
 namespace {
 
@@ -40,21 +42,7 @@ struct DataDeleter {
 
 }  // namespace
 
-JointVector NaoV5NoLoadSpeeds_rad_s() {
-  // NAO_FACTS §6.2: derived V4/V5 no-load joint speeds per motor type.
-  constexpr double k1A = 4.32, k1B = 6.64, k3A = 7.46, k3B = 6.47, k2A = 17.38;
-  JointVector v{};
-  v[kHeadYaw] = k3A;
-  v[kHeadPitch] = k3B;
-  for (JointId j : {kLShoulderPitch, kRShoulderPitch, kLElbowYaw, kRElbowYaw}) v[j] = k3A;
-  for (JointId j : {kLShoulderRoll, kRShoulderRoll, kLElbowRoll, kRElbowRoll}) v[j] = k3B;
-  v[kLWristYaw] = v[kRWristYaw] = k2A;
-  for (JointId j : {kLHipYawPitch, kRHipYawPitch, kLHipRoll, kRHipRoll, kLAnkleRoll, kRAnkleRoll})
-    v[j] = k1A;
-  for (JointId j : {kLHipPitch, kRHipPitch, kLKneePitch, kRKneePitch, kLAnklePitch, kRAnklePitch})
-    v[j] = k1B;
-  return v;
-}
+JointVector NaoV5NoLoadSpeeds_rad_s() { return kJointMaxSpeed_rad_s; }
 
 RobotModel::~RobotModel() {
   if (mj_ != nullptr) mj_deleteModel(mj_);

@@ -75,10 +75,8 @@ struct SoleRectangle {
   std::array<Eigen::Vector3d, 4> corners_A{};
 };
 
-// NAO V5 no-load joint speeds [rad/s], NAO_FACTS §6.2 (derived V4/V5 values): motor type 1A
-// (HipYawPitch, HipRoll, AnkleRoll) 4.32; 1B (HipPitch, KneePitch, AnklePitch) 6.64;
-// 3A (HeadYaw, ShoulderPitch, ElbowYaw) 7.46; 3B (HeadPitch, ShoulderRoll, ElbowRoll) 6.47;
-// 2A (WristYaw) 17.38.
+// NAO V5 no-load joint speeds [rad/s]: the table of controller/joint_speed_limits.h
+// (NAO_FACTS §6.2), which the backends use to clamp commands too.
 JointVector NaoV5NoLoadSpeeds_rad_s();
 
 struct RobotModelConfig {
