@@ -318,6 +318,8 @@ function renderStatus() {
     const match = [...speed.options].find((o) => Math.abs(Number(o.value) - s.speed) < 1e-6);
     if (match) speed.value = match.value;
   }
+  const prof = $('profile');
+  if (document.activeElement !== prof && s.profile && [...prof.options].some((o) => o.value === s.profile)) prof.value = s.profile;
   fsr.update(s.fsr_N);
   // Objects changed elsewhere (another client, the API): follow the server.
   if (Array.isArray(s.objects)) {
@@ -446,6 +448,7 @@ async function reset(pose) {
 $('pause-btn').addEventListener('click', togglePause);
 $('step-btn').addEventListener('click', () => op('sim', { action: 'step', steps: Number($('step-count').value) }));
 $('speed').addEventListener('change', () => op('sim', { action: 'set_speed', speed: Number($('speed').value) }));
+$('profile').addEventListener('change', () => op('profile', { profile: $('profile').value }, (r) => `Profile in force: ${r?.profile ?? $('profile').value}`));
 for (const b of document.querySelectorAll('#sim-panel [data-pose]')) b.addEventListener('click', () => reset(b.dataset.pose));
 
 // ---------------------------------------------------------------- overlays and objects panel

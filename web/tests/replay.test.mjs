@@ -68,6 +68,19 @@ test('replay scrubber moves the track marker (and the robot), downloads work', {
   assert.match(lines[1], /^t_s,com_x_m,com_y_m,com_z_m/);
   assert.equal(lines.length, 2 + trial.com_track.length);
 
+  // "Run headless trial" runs the panel's push on the server; the result joins the list.
+  const before = await page.evaluate(() => window.safefall.trialIds());
+  await page.fill('#push-heading', '-90');
+  await page.fill('#push-force', '40');
+  await page.fill('#push-duration', '2');
+  await page.setChecked('#push-release', true);
+  await page.click('#trial-btn');
+  const added = await until(() => page.evaluate((b) => window.safefall.trialIds().find((id) => !b.includes(id)), before),
+    { timeout_ms: 90000, what: 'the headless trial in the list' });
+  const t2 = await api(server, 'GET', `/api/v1/trials/${added}`);
+  assert.equal(t2.source, 'api');
+  assert.equal(t2.request?.push?.heading_deg ?? -90, -90);
+
   await page.click('#replay-exit');
   await until(() => page.evaluate(() => window.safefall.replay === null), { what: 'back to live' });
   assert.equal(await page.isVisible('#replay-badge'), false);
