@@ -158,6 +158,11 @@ conn.on('status', (st) => {
 conn.on('open', async (hello) => {
   try {
     if (!state.model || hello.newSession) {
+      // A new server process: its trial ids start again, its scene may differ.
+      trials.forget();
+      state.lastFall = null;
+      $('last-fall').textContent = 'No fall yet: push the robot.';
+      $('last-fall').dataset.measuredHeading = '';
       state.buffer = [];
       overlays.clearTrace();
       trackPlot.clearLive();

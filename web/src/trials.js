@@ -131,6 +131,14 @@ export class Trials {
     this.$('replay-exit').addEventListener('click', () => this.stopReplay());
   }
 
+  // Drops cached trials and any replay (after a server restart trial ids are reused).
+  forget() {
+    this.stopReplay();
+    this.details_.clear();
+    this.list = [];
+    this.renderTable_();
+  }
+
   async detail(id) {
     if (this.details_.has(id)) return this.details_.get(id);
     const t = await httpJson('GET', `/api/v1/trials/${encodeURIComponent(id)}`);
