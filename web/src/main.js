@@ -599,6 +599,7 @@ window.safefall = {
   bodyPosition: (name) => scene.bodyPosition(name),
   screenOf: (p_W) => scene.screenOf(p_W),
   replayMarker: () => overlays.replayMarker.position.toArray(),
+  pushArrowVisible: () => overlays.push_.visible && overlays.isVisible('push'),
   meshCount: () => { let n = 0; scene.robot.traverse((o) => { if (o.isMesh) n++; }); return n; },
   trialIds: () => trials.list.map((t) => t.id),
 };

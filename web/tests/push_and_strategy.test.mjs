@@ -126,6 +126,10 @@ test('drag on the robot pushes it in the drag direction; space pauses', { timeou
   }, { timeout_ms: 5000, period_ms: 50, what: 'push from the drag acting on the server' });
   assert.ok(Math.abs(pushed.heading_deg - heading) < 1e-6, `server push heading ${pushed.heading_deg} vs ${heading}`);
   assert.equal(pushed.force_N, 5);
+  // The push arrow shows while the push acts, and goes away after it.
+  await until(() => page.evaluate(() => window.safefall.pushArrowVisible()), { timeout_ms: 3000, what: 'push arrow shown' });
+  await screenshot(page, 'drag_push_arrow');
+  await until(() => page.evaluate(() => !window.safefall.pushArrowVisible()), { timeout_ms: 10000, what: 'push arrow hidden after the push' });
   // Keyboard: space pauses, space again resumes.
   await page.locator('#scene').focus();
   await page.keyboard.press(' ');
