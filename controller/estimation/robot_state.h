@@ -31,6 +31,20 @@ struct RobotState {
   int support_polygon_size = 0;
   std::array<bool, 2> foot_loaded{false, false};  // left, right
   double lean_rad = 0.0;                          // torso tilt from vertical
+
+  // ---- added by issue 4 (all optional readers; defaults keep older code valid) ----------------
+  bool valid = false;              // an Estimator filled this tick
+  bool from_ground_truth = false;  // oracle (exact pose) vs. IMU + anchor-foot estimate
+  double omega_1_s = 0.0;          // LIPM ω = √(g / z_com) used for the capture point [1/s]
+  double lean_rate_rad_s = 0.0;    // d(lean)/dt
+  double total_mass_kg = 0.0;
+  // Centroidal CRB inertia about the CoM in world axes [kg·m²] (Eq. 9's I, rotated to W).
+  Eigen::Matrix3d I_W_com = Eigen::Matrix3d::Zero();
+  // Ankle frames of the feet in the world, by Side (left, right).
+  std::array<Eigen::Isometry3d, 2> X_W_foot{Eigen::Isometry3d::Identity(),
+                                            Eigen::Isometry3d::Identity()};
+  // Sole bottom corners in the world, by Side, SoleRectangle::corners_A order (CCW from above).
+  std::array<std::array<Eigen::Vector3d, 4>, 2> sole_corners_W{};
 };
 
 }  // namespace safefall

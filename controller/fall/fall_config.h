@@ -11,20 +11,27 @@ enum class SupportAction { kNone, kLiftLeft, kLiftRight, kStepLeft, kStepRight, 
 
 inline constexpr std::string_view SupportActionName(SupportAction a) {
   switch (a) {
-    case SupportAction::kNone: return "none";
-    case SupportAction::kLiftLeft: return "lift_left";
-    case SupportAction::kLiftRight: return "lift_right";
-    case SupportAction::kStepLeft: return "step_left";
-    case SupportAction::kStepRight: return "step_right";
-    case SupportAction::kAuto: return "auto";
+    case SupportAction::kNone:
+      return "none";
+    case SupportAction::kLiftLeft:
+      return "lift_left";
+    case SupportAction::kLiftRight:
+      return "lift_right";
+    case SupportAction::kStepLeft:
+      return "step_left";
+    case SupportAction::kStepRight:
+      return "step_right";
+    case SupportAction::kAuto:
+      return "auto";
   }
   return "none";
 }
 
 // Returns false for an unknown name.
 [[nodiscard]] inline bool SupportActionFromName(std::string_view name, SupportAction& out) {
-  for (SupportAction a : {SupportAction::kNone, SupportAction::kLiftLeft, SupportAction::kLiftRight,
-                          SupportAction::kStepLeft, SupportAction::kStepRight, SupportAction::kAuto}) {
+  for (SupportAction a :
+       {SupportAction::kNone, SupportAction::kLiftLeft, SupportAction::kLiftRight,
+        SupportAction::kStepLeft, SupportAction::kStepRight, SupportAction::kAuto}) {
     if (SupportActionName(a) == name) {
       out = a;
       return true;
@@ -38,17 +45,21 @@ struct FallControllerConfig {
   SupportAction support_action = SupportAction::kNone;
   bool inertia_shaping = false;
   std::optional<double> target_heading_deg;  // API heading; nullopt: avoid objects / none
-  double trigger_lean_deg = 10.0;            // lean-angle trigger (paper §V-B)
+  double trigger_lean_deg = 20.0;            // lean-angle trigger (paper §V-B); docs/controller.md
 };
 
 enum class FallPhase { kBalancing, kFalling, kActing, kFallen };
 
 inline constexpr std::string_view FallPhaseName(FallPhase p) {
   switch (p) {
-    case FallPhase::kBalancing: return "balancing";
-    case FallPhase::kFalling: return "falling";
-    case FallPhase::kActing: return "acting";
-    case FallPhase::kFallen: return "fallen";
+    case FallPhase::kBalancing:
+      return "balancing";
+    case FallPhase::kFalling:
+      return "falling";
+    case FallPhase::kActing:
+      return "acting";
+    case FallPhase::kFallen:
+      return "fallen";
   }
   return "balancing";
 }

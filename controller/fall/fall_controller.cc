@@ -1,53 +1,240 @@
-// Placeholder implementation: holds the reset pose and reports `balancing`. Replaced by the
-// full detector/predictor/planner/shaper pipeline (issue 4).
+// FallController: the state machine balancing → falling → acting → fallen (paper §II, §V).
+//   balancing: hold the reset pose; the Estimator fills RobotState; the FallDetector watches.
+//   falling:   the tick the fall became certain: predict the default fall (FallPredictor), plan
+//              the support action (SupportPlanner), publish the predictions.
+//   acting:    execute the swing-leg task (SwingLegTask, IK Eq. 5–8) and/or inertia shaping
+//              (InertiaShaper, J_I Eq. 9) in the null space of the swing-leg task, rate-limited
+//              to the joint speed limits at the control period.
+//   fallen:    the CoM is down (or the torso lies): hold the last command.
 #include "controller/fall/fall_controller.h"
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+
+#include "controller/estimation/oracle_estimator.h"
+#include "controller/heading.h"
+#include "controller/solver/kinematics.h"
+#include "controller/solver/robot_model.h"
+#include "controller/solver/solver_data.h"
 
 namespace safefall {
 
 struct FallController::Impl {
+  explicit Impl(std::shared_ptr<const RobotModel> m)
+      : model(std::move(m)),
+        estimator(std::make_unique<OracleEstimator>(model)),
+        data(*model),
+        predictor(params.predictor),
+        planner(*model, predictor, params.planner),
+        swing(*model, params.swing),
+        shaper(*model, params.shaper) {}
+
+  void Rebuild() {
+    FallDetectorConfig d = params.detector;
+    d.trigger_lean_rad = config.trigger_lean_deg / kDegPerRad;
+    detector.SetConfig(d);
+    predictor = FallPredictor(params.predictor);
+    planner = SupportPlanner(*model, predictor, params.planner);
+    swing = SwingLegTask(*model, params.swing);
+    shaper = InertiaShaper(*model, params.shaper);
+  }
+
+  SupportPolygon CurrentPolygon() const {
+    SupportPolygon p;
+    (void)p.SetConvexHull(std::span<const Eigen::Vector2d>(
+        state.support_polygon_W.data(), static_cast<std::size_t>(state.support_polygon_size)));
+    return p;
+  }
+
+  FallPredictorInput PredictorInput() const {
+    FallPredictorInput in;
+    in.p_W_com = state.p_W_com;
+    in.v_W_com = state.v_W_com;
+    in.I_W_com = state.I_W_com;
+    in.mass_kg = state.total_mass_kg;
+    in.p_W_origin = p_W_com_rest.head<2>();
+    in.fallen_com_height_m = params.fallen_com_height_fraction * p_W_com_rest.z();
+    return in;
+  }
+
+  void OnTrigger() {
+    status.trigger_time_s = state.time_s;
+    PlannerInput in;
+    in.state = &state;
+    in.predictor = PredictorInput();
+    in.current = CurrentPolygon();
+    in.default_prediction = predictor.Predict(in.current, in.predictor);
+    in.target_heading_deg = config.target_heading_deg;
+    in.objects = &objects;
+    UpdateKinematics(*model, data, state.q_rad);
+    plan = planner.Plan(config.support_action, in, data);
+    status.action_used = plan.action;
+    status.default_heading_deg = in.default_prediction.heading_deg;
+    status.predicted_heading_deg = plan.prediction.heading_deg;
+    status.time_to_fall_s = plan.prediction.time_to_fall_s;
+    // Desired fall direction for inertia shaping.
+    shaping_azimuth.reset();
+    if (config.inertia_shaping) {
+      if (config.target_heading_deg) {
+        shaping_azimuth = AzimuthRadFromHeadingDeg(*config.target_heading_deg);
+      } else if (auto safest = planner.SafestHeading_deg(in)) {
+        if (planner.Clearance_deg(plan.prediction.heading_deg, in) <
+            params.shaping_min_clearance_deg)
+          shaping_azimuth = AzimuthRadFromHeadingDeg(*safest);
+      }
+    }
+  }
+
+  Side StanceSide() const {
+    if (swing.active()) return swing.stance();
+    if (state.foot_loaded[0] != state.foot_loaded[1])
+      return state.foot_loaded[0] ? Side::kLeft : Side::kRight;
+    // Both (or neither) loaded: the foot nearer the capture point carries the fall.
+    const double dl = (state.X_W_foot[0].translation().head<2>() - state.p_W_capture_point).norm();
+    const double dr = (state.X_W_foot[1].translation().head<2>() - state.p_W_capture_point).norm();
+    return dl <= dr ? Side::kLeft : Side::kRight;
+  }
+
+  void Act(double dt_s) {
+    JointVector q = q_cmd;
+    if (swing.active()) (void)swing.Update(state, state.time_s, data, q);
+    if (shaping_azimuth) {
+      UpdateKinematics(*model, data, state.q_rad);
+      const Side stance = StanceSide();
+      Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
+      const bool double_support = !swing.active() && state.foot_loaded[0] && state.foot_loaded[1];
+      const bool have_task = swing.active() || double_support;
+      if (swing.active()) J1 = swing.TaskJacobian(data);
+      if (double_support) J1.leftCols<kNumLegCoords>() = ComputeFootToFootJacobian(*model, data);
+      const CoordVector rates = shaper.Rates(data, state.R_W_torso.toRotationMatrix(), stance,
+                                             *shaping_azimuth, have_task ? &J1 : nullptr);
+      CoordVector coords = CoordsFromJoints(*model, q);
+      coords += rates * dt_s;
+      JointsFromCoords(*model, coords, q);
+    }
+    // Joint speed limits at the control period, then ranges.
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double max_step = model->Limit(static_cast<JointId>(j)).speed_rad_s * dt_s;
+      q[j] = q_cmd[j] + std::clamp(q[j] - q_cmd[j], -max_step, max_step);
+    }
+    ApplyCoupling(*model, q);
+    ClampToLimits(*model, q);
+    q_cmd = q;
+  }
+
+  std::shared_ptr<const RobotModel> model;
+  FallControllerParams params;
   FallControllerConfig config;
   std::vector<AvoidObject> objects;
+  std::unique_ptr<Estimator> estimator;
+  SolverData data;
+  FallDetector detector;
+  FallPredictor predictor;
+  SupportPlanner planner;
+  SwingLegTask swing;
+  InertiaShaper shaper;
   JointVector q_hold_rad{};
+  JointVector q_cmd{};
   FallStatus status;
   RobotState state;
+  SupportPlan plan;
+  std::optional<double> shaping_azimuth;
+  Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
+  double last_time_s = 0.0;
+  FallTrigger last_trigger = FallTrigger::kNone;
 };
 
-std::unique_ptr<FallController> FallController::Create(const std::string& /*robot_mjcf_path*/,
-                                                       std::string* /*error*/) {
-  return std::unique_ptr<FallController>(new FallController(std::make_unique<Impl>()));
+std::unique_ptr<FallController> FallController::Create(const std::string& robot_mjcf_path,
+                                                       std::string* error) {
+  RobotModelLoad load = RobotModel::Load(robot_mjcf_path);
+  if (!load) {
+    if (error) *error = load.error;
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>(load.model);
+  impl->Rebuild();
+  return std::unique_ptr<FallController>(new FallController(std::move(impl)));
 }
 
 FallController::FallController(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 FallController::~FallController() = default;
 
-void FallController::SetConfig(const FallControllerConfig& config) { impl_->config = config; }
+void FallController::SetConfig(const FallControllerConfig& config) {
+  impl_->config = config;
+  impl_->Rebuild();
+}
+void FallController::SetParams(const FallControllerParams& params) {
+  impl_->params = params;
+  impl_->Rebuild();
+}
+const FallControllerParams& FallController::params() const { return impl_->params; }
+const SupportPlan& FallController::plan() const { return impl_->plan; }
+
 void FallController::SetObjects(const std::vector<AvoidObject>& objects) {
   impl_->objects = objects;
 }
 
 void FallController::Reset(const SensorFrame& sensors, const GroundTruth* truth,
                            const JointVector& q_hold_rad) {
-  impl_->q_hold_rad = q_hold_rad;
-  impl_->status = FallStatus{};
-  JointCommand unused;
-  Update(sensors, truth, unused);
+  Impl& s = *impl_;
+  s.q_hold_rad = q_hold_rad;
+  s.q_cmd = q_hold_rad;
+  s.status = FallStatus{};
+  s.plan = SupportPlan{};
+  s.shaping_azimuth.reset();
+  s.swing.Stop();
+  s.detector.Reset();
+  s.estimator->Reset(sensors, truth, s.state);
+  s.p_W_com_rest = s.state.p_W_com;
+  s.last_time_s = sensors.time_s;
 }
 
 void FallController::Update(const SensorFrame& sensors, const GroundTruth* truth,
                             JointCommand& out) {
-  RobotState& s = impl_->state;
-  s.time_s = sensors.time_s;
-  s.q_rad = sensors.q_rad;
-  if (truth) {
-    s.p_W_torso = truth->p_W_torso;
-    s.R_W_torso = truth->R_W_torso;
+  Impl& s = *impl_;
+  s.estimator->Update(sensors, truth, s.state);
+  const double dt = std::max(sensors.time_s - s.last_time_s, 0.0);
+  s.last_time_s = sensors.time_s;
+  switch (s.status.phase) {
+    case FallPhase::kBalancing: {
+      if (s.state.v_W_com.norm() < s.params.rest_com_speed_m_s) s.p_W_com_rest = s.state.p_W_com;
+      if (!s.config.enabled) break;
+      const FallTrigger trigger = s.detector.Update(s.state);
+      // The capture-point criterion is confirmed by the rigid-body pendulum (FallPredictor): a
+      // capture point outside the polygon alone also flags rigid tilts that swing back.
+      const bool confirmed = trigger == FallTrigger::kLean ||
+                             (trigger == FallTrigger::kCapturePoint &&
+                              s.predictor.Predict(s.CurrentPolygon(), s.PredictorInput()).falls);
+      if (confirmed) {
+        s.last_trigger = trigger;
+        s.status.phase = FallPhase::kFalling;
+        s.OnTrigger();
+      }
+      break;
+    }
+    case FallPhase::kFalling: {
+      if (s.plan.action != SupportAction::kNone || s.shaping_azimuth) {
+        s.swing.Start(s.plan, s.state, s.q_cmd, s.data, s.state.time_s);
+        s.status.phase = FallPhase::kActing;
+        s.Act(dt);
+      }
+      break;
+    }
+    case FallPhase::kActing:
+      s.Act(dt);
+      break;
+    case FallPhase::kFallen:
+      break;
   }
-  s.lean_rad =
-      std::acos(std::clamp(std::cos(sensors.roll_rad) * std::cos(sensors.pitch_rad), -1.0, 1.0));
-  out.q_target_rad = impl_->q_hold_rad;
+  if (s.status.phase == FallPhase::kFalling || s.status.phase == FallPhase::kActing) {
+    const bool down =
+        s.state.p_W_com.z() < s.params.fallen_com_height_fraction * s.p_W_com_rest.z() ||
+        s.state.lean_rad > s.params.fallen_lean_rad;
+    if (down) s.status.phase = FallPhase::kFallen;
+  }
+  out.q_target_rad = s.q_cmd;
+  out.has_qdot_target = false;
   out.stiffness = FilledJointVector(1.0);
 }
 

@@ -11,6 +11,11 @@
 
 #include "controller/estimation/robot_state.h"
 #include "controller/fall/fall_config.h"
+#include "controller/fall/fall_detector.h"
+#include "controller/fall/fall_predictor.h"
+#include "controller/fall/inertia_shaper.h"
+#include "controller/fall/support_planner.h"
+#include "controller/fall/swing_leg_task.h"
 #include "controller/robot_interface.h"
 
 namespace safefall {
@@ -22,6 +27,21 @@ struct AvoidObject {
   double weight = 1.0;
 };
 
+// Tuning of every component (defaults are the documented values, docs/controller.md). The
+// user-facing switches stay in FallControllerConfig (API); trigger_lean_deg there overrides
+// detector.trigger_lean_rad.
+struct FallControllerParams {
+  FallDetectorConfig detector;
+  FallPredictorConfig predictor;
+  SupportPlannerConfig planner;
+  SwingLegTaskConfig swing;
+  InertiaShaperConfig shaper;
+  double fallen_com_height_fraction = 0.45;  // fallen: CoM below this × its height at rest
+  double fallen_lean_rad = 1.2;              // … or the torso leaning more than this
+  double rest_com_speed_m_s = 0.03;          // CoM slower than this while balancing: "at rest"
+  double shaping_min_clearance_deg = 1e9;    // objects mode: shape whenever shaping is on
+};
+
 class FallController {
  public:
   // Builds the robot model from the MJCF (models/nao/nao.xml). nullptr + *error on failure.
@@ -30,6 +50,10 @@ class FallController {
   ~FallController();
 
   void SetConfig(const FallControllerConfig& config);
+  void SetParams(const FallControllerParams& params);
+  const FallControllerParams& params() const;
+  // The plan chosen at the trigger (action kNone before any trigger).
+  const SupportPlan& plan() const;
   void SetObjects(const std::vector<AvoidObject>& objects);
   // Starts over in `balancing`, holding the pose `q_hold_rad`.
   void Reset(const SensorFrame& sensors, const GroundTruth* truth, const JointVector& q_hold_rad);

@@ -1,0 +1,36 @@
+#include "controller/fall/fall_detector.h"
+
+#include <span>
+
+#include "controller/solver/support_polygon.h"
+
+namespace safefall {
+
+FallTrigger FallDetector::Update(const RobotState& state) {
+  if (state.lean_rad > config_.trigger_lean_rad &&
+      state.lean_rate_rad_s > config_.min_lean_rate_rad_s) {
+    return FallTrigger::kLean;
+  }
+  if (!config_.use_capture_point || state.support_polygon_size == 0) {
+    cp_outside_since_s_ = -1.0;
+    return FallTrigger::kNone;
+  }
+  SupportPolygon polygon;
+  (void)polygon.SetConvexHull(std::span<const Eigen::Vector2d>(
+      state.support_polygon_W.data(), static_cast<std::size_t>(state.support_polygon_size)));
+  const Eigen::Vector2d& xi = state.p_W_capture_point;
+  capture_margin_m_ = polygon.SignedDistance(xi);
+  const Eigen::Vector2d away = xi - polygon.ClosestBoundaryPoint(xi);
+  const double outward_speed =
+      away.norm() > 0.0 ? state.v_W_com.head<2>().dot(away.normalized()) : 0.0;
+  if (capture_margin_m_ < -config_.cp_margin_m && outward_speed > config_.min_outward_speed_m_s) {
+    if (cp_outside_since_s_ < 0.0) cp_outside_since_s_ = state.time_s;
+    if (state.time_s - cp_outside_since_s_ + 1e-9 >= config_.cp_debounce_s)
+      return FallTrigger::kCapturePoint;
+  } else {
+    cp_outside_since_s_ = -1.0;
+  }
+  return FallTrigger::kNone;
+}
+
+}  // namespace safefall

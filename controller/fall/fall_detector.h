@@ -1,0 +1,58 @@
+// FallDetector: decides that a fall is certain and switches the controller from balancing to
+// fall control (paper §V-B: "the lean angle ... is used to trigger"; FALL_CONTROL §1.2).
+//
+// Two criteria, either triggers:
+//   lean:          torso lean from vertical above trigger_lean_rad and still growing;
+//   capture point: the capture point ξ (RobotState) at least cp_margin_m outside the support
+//                  polygon, the CoM moving away from the polygon, for cp_debounce_s in a row.
+// Reads:   RobotState (lean, lean rate, capture point, support polygon, CoM velocity).
+// Writes:  its own small state. Params: FallDetectorConfig.
+#pragma once
+
+#include <string_view>
+
+#include "controller/estimation/robot_state.h"
+
+namespace safefall {
+
+struct FallDetectorConfig {
+  double trigger_lean_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double min_lean_rate_rad_s = 0.0;  // lean criterion needs d(lean)/dt above this
+  bool use_capture_point = true;
+  double cp_margin_m = 0.02;            // ξ this far outside the (loaded-sole) polygon …
+  double cp_debounce_s = 0.02;          // … for this long
+  double min_outward_speed_m_s = 0.05;  // CoM speed away from the polygon
+};
+
+enum class FallTrigger { kNone, kLean, kCapturePoint };
+
+inline constexpr std::string_view FallTriggerName(FallTrigger t) {
+  switch (t) {
+    case FallTrigger::kNone:
+      return "none";
+    case FallTrigger::kLean:
+      return "lean";
+    case FallTrigger::kCapturePoint:
+      return "capture_point";
+  }
+  return "none";
+}
+
+class FallDetector {
+ public:
+  explicit FallDetector(const FallDetectorConfig& config = {}) : config_(config) {}
+  void SetConfig(const FallDetectorConfig& config) { config_ = config; }
+  const FallDetectorConfig& config() const { return config_; }
+  void Reset() { cp_outside_since_s_ = -1.0; }
+  // One tick; returns which criterion fired (kNone: still balancing).
+  FallTrigger Update(const RobotState& state);
+  // Signed distance of ξ to the support polygon at the last Update (> 0 inside) [m].
+  double capture_margin_m() const { return capture_margin_m_; }
+
+ private:
+  FallDetectorConfig config_;
+  double cp_outside_since_s_ = -1.0;
+  double capture_margin_m_ = 0.0;
+};
+
+}  // namespace safefall

@@ -1,0 +1,168 @@
+#include "controller/fall/fall_predictor.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "controller/heading.h"
+
+namespace safefall {
+
+double FallPredictor::LipmTimeToDistance_s(double xi_offset_m, double distance_m,
+                                           double omega_1_s) {
+  if (xi_offset_m <= 0.0 || omega_1_s <= 0.0) return std::numeric_limits<double>::infinity();
+  if (distance_m <= xi_offset_m) return 0.0;
+  return std::log(distance_m / xi_offset_m) / omega_1_s;
+}
+
+FallPrediction FallPredictor::Predict(const SupportPolygon& polygon,
+                                      const FallPredictorInput& in) const {
+  return Run(polygon, in, config_.horizon_s, nullptr);
+}
+
+bool FallPredictor::Propagate(const SupportPolygon& polygon, const FallPredictorInput& in,
+                              double duration_s, Eigen::Vector3d& p_W_com_out,
+                              Eigen::Vector3d& v_W_com_out) const {
+  const FallPrediction p = Run(polygon, in, duration_s, &v_W_com_out);
+  if (!p.valid) return false;
+  p_W_com_out = p.p_W_com_end;
+  return true;
+}
+
+FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredictorInput& in,
+                                  double stop_after_s, Eigen::Vector3d* v_out) const {
+  FallPrediction out;
+  if (polygon.empty()) return out;
+  const double g = config_.gravity_m_s2;
+  const double z0 = in.p_W_com.z() - config_.ground_z_m;
+  if (z0 <= 0.0) return out;
+  const double omega = std::sqrt(g / z0);
+  const Eigen::Vector2d c_xy = in.p_W_com.head<2>();
+  const Eigen::Vector2d xi = c_xy + in.v_W_com.head<2>() / omega;  // capture point
+  out.p_W_reference = xi;
+
+  // Pivot: leading edge / corner (paper §II-A).
+  Eigen::Vector2d pivot;
+  int vertex = -1, edge = -1;
+  const int n = polygon.size();
+  if (n == 1) {
+    pivot = polygon.vertex(0);
+    vertex = 0;
+  } else if (!polygon.Contains(xi)) {
+    pivot = polygon.ClosestBoundaryPoint(xi);
+  } else {
+    const LeadingBoundary lb = polygon.LeadingEdge(c_xy, xi, config_.vertex_tolerance_m);
+    if (!lb.valid) return out;
+    pivot = lb.point;
+  }
+  if (vertex < 0) {
+    for (int i = 0; i < n; ++i) {
+      if ((polygon.vertex(i) - pivot).norm() <= config_.vertex_tolerance_m) {
+        vertex = i;
+        pivot = polygon.vertex(i);
+        break;
+      }
+    }
+  }
+  if (vertex < 0) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d a = polygon.vertex(i), b = polygon.vertex((i + 1) % n);
+      const Eigen::Vector2d ab = b - a;
+      const double t = std::clamp((pivot - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const double d = (a + t * ab - pivot).norm();
+      if (d < best) {
+        best = d;
+        edge = i;
+      }
+    }
+  }
+  out.valid = true;
+  out.p_W_pivot = pivot;
+  out.pivot_is_vertex = vertex >= 0;
+
+  const Eigen::Vector3d P(pivot.x(), pivot.y(), config_.ground_z_m);
+  const Eigen::Vector3d r0 = in.p_W_com - P;
+  const double m = in.mass_kg;
+  const Eigen::Matrix3d I_G = config_.use_body_inertia ? in.I_W_com : Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d I_P0 =
+      I_G + m * (r0.squaredNorm() * Eigen::Matrix3d::Identity() - r0 * r0.transpose());
+  const Eigen::Vector3d gravity_force(0.0, 0.0, -m * g);
+
+  auto EdgeAxis = [&](int i) {
+    const Eigen::Vector2d a = polygon.vertex(i), b = polygon.vertex((i + 1) % n);
+    return Eigen::Vector3d(b.x() - a.x(), b.y() - a.y(), 0.0).normalized();
+  };
+  bool hinge = false;
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w = r0.cross(in.v_W_com) / r0.squaredNorm();
+  if (edge >= 0) {
+    hinge = true;
+    e = EdgeAxis(edge);
+    const Eigen::Vector3d exr = e.cross(r0);
+    w = e * (in.v_W_com.dot(exr) / std::max(exr.squaredNorm(), 1e-12));
+  }
+  // Adjacent vertices (offsets from the pivot) watched for touch-down.
+  std::array<Eigen::Vector3d, 2> adj_offset{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<int, 2> adj_edge{-1, -1};
+  if (vertex >= 0 && n >= 2) {
+    const int prev = (vertex + n - 1) % n, next = (vertex + 1) % n;
+    const Eigen::Vector2d dp = polygon.vertex(prev) - pivot, dn = polygon.vertex(next) - pivot;
+    adj_offset[0] = Eigen::Vector3d(dp.x(), dp.y(), 0.0);
+    adj_edge[0] = prev;  // edge prev → vertex
+    adj_offset[1] = Eigen::Vector3d(dn.x(), dn.y(), 0.0);
+    adj_edge[1] = vertex;  // edge vertex → next
+    if (n == 2) adj_edge = {0, 0};
+  }
+
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d r = r0;
+  const double dt = config_.step_s;
+  double t = 0.0;
+  double hinge_angle_rad = 0.0;
+  const double fallen_z = in.fallen_com_height_m - config_.ground_z_m;
+  while (t < stop_after_s) {
+    if (r.z() < fallen_z) {
+      out.falls = true;
+      break;
+    }
+    const Eigen::Matrix3d I_P = R * I_P0 * R.transpose();
+    const Eigen::Vector3d tau = r.cross(gravity_force);
+    if (hinge) {
+      const double theta_dd = e.dot(tau) / e.dot(I_P * e);
+      w += theta_dd * dt * e;
+    } else {
+      w += I_P.ldlt().solve(tau - w.cross(I_P * w)) * dt;
+    }
+    const double angle = w.norm() * dt;
+    if (angle > 0.0) R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * R;
+    r = R * r0;
+    t += dt;
+    if (!hinge && config_.model_contact_change && vertex >= 0 && n >= 2) {
+      for (int k = 0; k < 2; ++k) {
+        if ((R * adj_offset[k]).z() < -1e-6) {  // adjacent corner driven into the floor
+          hinge = true;
+          out.contact_changed = true;
+          e = EdgeAxis(adj_edge[k]);
+          w = e * w.dot(e);
+          hinge_angle_rad = 0.0;
+          break;
+        }
+      }
+    }
+    if (hinge) {
+      // Rotated back past the start about the hinge: the sole lands flat again, no fall.
+      hinge_angle_rad += w.dot(e) * dt;
+      if (hinge_angle_rad < -config_.relanding_angle_rad) break;
+    }
+  }
+  out.time_to_fall_s = t;
+  out.p_W_com_end = P + r;
+  if (v_out) *v_out = w.cross(r);
+  out.heading_deg = HeadingDegFromVector(out.p_W_com_end.head<2>() - in.p_W_origin);
+  return out;
+}
+
+}  // namespace safefall

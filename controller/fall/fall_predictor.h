@@ -1,0 +1,85 @@
+// FallPredictor: where and when the robot will fall from its current state on a given support
+// polygon (paper §II-A; FALL_CONTROL §1.3, §2).
+//
+// Pivot: the robot rotates about the leading edge or corner of the support polygon. With the
+// capture point ξ (the paper's reference point Q) outside the polygon, the pivot is the polygon's
+// boundary point closest to ξ (where the CoP saturates); with ξ inside, the boundary point hit by
+// the ray from the CoM projection toward ξ (SupportPolygon::LeadingEdge). A pivot within
+// vertex_tolerance_m of a vertex is a corner (3-D pendulum), otherwise an edge (hinge).
+//
+// Dynamics: the robot as one rigid body (mass M, centroidal inertia I_G at the trigger) rotating
+// about the pivot: corner — I_P ω̇ + ω × I_P ω = r × M g (spherical); edge — θ̈ = eᵀ(r × M g) /
+// eᵀ I_P e (hinge). Initial rotation rate from the CoM velocity (ω = r × v / |r|², projected on
+// the hinge axis for an edge). Contact change (the paper's 114° vs 90°, §V-B): while on a corner,
+// when an adjacent polygon vertex is driven into the floor the contact becomes that edge and the
+// motion continues as a hinge (the off-axis rate is lost). Integrated (semi-implicit Euler) until
+// the CoM drops below the fallen height, like the trial's fall end.
+//
+// Output heading: of the CoM displacement from `p_W_origin` (the CoM before the push) to the
+// predicted CoM at the fall end — the quantity the trial measures.
+//
+// Reads:   a SupportPolygon (world x, y, on the floor), CoM state, I_G, mass.
+// Writes:  FallPrediction. No heap allocation. Params: FallPredictorConfig.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "controller/solver/support_polygon.h"
+
+namespace safefall {
+
+struct FallPredictorConfig {
+  double gravity_m_s2 = 9.81;
+  double ground_z_m = 0.0;
+  double step_s = 0.002;               // integration step
+  double horizon_s = 1.5;              // give up (no fall predicted) after this
+  double vertex_tolerance_m = 0.005;   // pivot this close to a vertex: corner
+  bool model_contact_change = true;    // corner → edge transition (false: fixed contact)
+  bool use_body_inertia = true;        // I_P = I_G + point mass term (false: point mass only)
+  double relanding_angle_rad = 0.002;  // hinge rotated back this far: the sole re-lands
+};
+
+struct FallPrediction {
+  bool valid = false;  // a pivot could be found (non-empty polygon, CoM state given)
+  bool falls = false;  // the CoM reached the fallen height within the horizon
+  Eigen::Vector2d p_W_pivot = Eigen::Vector2d::Zero();
+  bool pivot_is_vertex = false;
+  bool contact_changed = false;  // corner → edge happened during the prediction
+  Eigen::Vector2d p_W_reference = Eigen::Vector2d::Zero();  // capture point used
+  double heading_deg = 0.0;     // API heading of the predicted CoM displacement
+  double time_to_fall_s = 0.0;  // from now to the fall end (horizon if !falls)
+  Eigen::Vector3d p_W_com_end = Eigen::Vector3d::Zero();
+};
+
+struct FallPredictorInput {
+  Eigen::Vector3d p_W_com = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W_com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_W_com = Eigen::Matrix3d::Zero();  // centroidal inertia, world axes
+  double mass_kg = 1.0;
+  Eigen::Vector2d p_W_origin = Eigen::Vector2d::Zero();  // heading reference (CoM at rest)
+  double fallen_com_height_m = 0.12;
+};
+
+class FallPredictor {
+ public:
+  explicit FallPredictor(const FallPredictorConfig& config = {}) : config_(config) {}
+  const FallPredictorConfig& config() const { return config_; }
+
+  FallPrediction Predict(const SupportPolygon& polygon, const FallPredictorInput& in) const;
+
+  // Same model, stopped after `duration_s`: the CoM position and velocity then (used to state
+  // where the robot will be when a step lands). Returns false without a pivot.
+  bool Propagate(const SupportPolygon& polygon, const FallPredictorInput& in, double duration_s,
+                 Eigen::Vector3d& p_W_com_out, Eigen::Vector3d& v_W_com_out) const;
+
+  // Linearised (LIPM) time for the capture point to move `distance_m` further from the pivot:
+  // t = ln(D / |ξ − p|) / ω (FALL_CONTROL §1.3). Cheap bound used for quick checks.
+  static double LipmTimeToDistance_s(double xi_offset_m, double distance_m, double omega_1_s);
+
+ private:
+  FallPrediction Run(const SupportPolygon& polygon, const FallPredictorInput& in,
+                     double stop_after_s, Eigen::Vector3d* v_out) const;
+  FallPredictorConfig config_;
+};
+
+}  // namespace safefall

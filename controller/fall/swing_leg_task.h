@@ -1,0 +1,65 @@
+// SwingLegTask: executes a SupportPlan's leg motion with the solver's shared-joint IK (paper
+// §IV-A, Eq. 5–8): lift the swing foot straight up (lift_*, not re-planted) or swing it along a
+// raised, smoothed path to the planned landing pose, flat on the floor with the planned yaw
+// (step_*). Targets are world poses, re-expressed each tick in the (possibly tilting) stance
+// ankle frame S; the body task keeps the torso where it was relative to the stance foot.
+//
+// Reads:   RobotState (foot poses), the plan. Writes: the leg joints of the command.
+// Params:  SwingLegTaskConfig.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "controller/estimation/robot_state.h"
+#include "controller/fall/support_planner.h"
+#include "controller/solver/inverse_kinematics.h"
+#include "controller/solver/robot_model.h"
+#include "controller/solver/solver_data.h"
+
+namespace safefall {
+
+struct SwingLegTaskConfig {
+  double lift_height_m = 0.04;      // lift_*: how far the foot is raised
+  double lift_time_s = 0.12;        // lift_*: ramp time (the servos' speed limit also applies)
+  double step_clearance_m = 0.025;  // step_*: apex height of the swing above the straight path
+  double press_depth_m = 0.005;  // step_*: landing target this far below the floor (firm contact)
+  InverseKinematicsConfig ik = [] {
+    InverseKinematicsConfig c;
+    c.max_iterations = 6;  // warm-started every tick
+    c.epsilon = 0.1;       // Eq. 5: the step wins over the body placement
+    return c;
+  }();
+};
+
+class SwingLegTask {
+ public:
+  SwingLegTask(const RobotModel& model, const SwingLegTaskConfig& config = {})
+      : model_(&model), config_(config) {}
+  bool active() const { return active_; }
+  Side stance() const { return stance_; }
+  // Starts the plan's leg motion at time t_s (no-op for kNone).
+  void Start(const SupportPlan& plan, const RobotState& state, const JointVector& q_cmd_rad,
+             SolverData& data, double t_s);
+  void Stop() { active_ = false; }
+  // Writes the leg joints of q_cmd_rad for time t_s. Returns the IK result.
+  InverseKinematicsResult Update(const RobotState& state, double t_s, SolverData& data,
+                                 JointVector& q_cmd_rad);
+  // The primary-task Jacobian (6 × 23): swing ankle relative to stance ankle, in S, zero outside
+  // the legs. Needs `data` at the configuration of interest.
+  Eigen::Matrix<double, 6, kNumCoords> TaskJacobian(const SolverData& data) const;
+  // Swing ankle target in the world at time t_s.
+  Eigen::Isometry3d Target_W(double t_s) const;
+
+ private:
+  const RobotModel* model_;
+  SwingLegTaskConfig config_;
+  bool active_ = false;
+  bool step_ = false;
+  Side stance_ = Side::kLeft;
+  double t0_s_ = 0.0, duration_s_ = 0.0;
+  Eigen::Isometry3d X_W_swing0_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_W_goal_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_S_torso_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace safefall
