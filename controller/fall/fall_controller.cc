@@ -47,6 +47,21 @@ struct FallController::Impl {
     return p;
   }
 
+  SupportPolygon CatchPolygon() const {
+    std::array<Eigen::Vector2d, 8> pts;
+    int n = 0;
+    for (int side = 0; side < 2; ++side) {
+      double lowest = 1e9;
+      for (const Eigen::Vector3d& c : state.sole_corners_W[side]) lowest = std::min(lowest, c.z());
+      if (!state.foot_loaded[side] && lowest - params.predictor.ground_z_m > params.catch_height_m)
+        continue;
+      for (const Eigen::Vector3d& c : state.sole_corners_W[side]) pts[n++] = c.head<2>();
+    }
+    SupportPolygon p;
+    (void)p.SetConvexHull(std::span<const Eigen::Vector2d>(pts.data(), n));
+    return p;
+  }
+
   FallPredictorInput PredictorInput() const {
     FallPredictorInput in;
     in.p_W_com = state.p_W_com;
@@ -201,11 +216,17 @@ void FallController::Update(const SensorFrame& sensors, const GroundTruth* truth
       if (s.state.v_W_com.norm() < s.params.rest_com_speed_m_s) s.p_W_com_rest = s.state.p_W_com;
       if (!s.config.enabled) break;
       const FallTrigger trigger = s.detector.Update(s.state);
-      // The capture-point criterion is confirmed by the rigid-body pendulum (FallPredictor): a
-      // capture point outside the polygon alone also flags rigid tilts that swing back.
-      const bool confirmed = trigger == FallTrigger::kLean ||
-                             (trigger == FallTrigger::kCapturePoint &&
-                              s.predictor.Predict(s.CurrentPolygon(), s.PredictorInput()).falls);
+      // The capture-point criterion is only a candidate (FallDetector::ConfirmTipping).
+      bool confirmed = trigger == FallTrigger::kLean;
+      if (trigger == FallTrigger::kCapturePoint) {
+        // A foot hovering just above the floor catches a tilt toward it: confirm also on the
+        // polygon of every sole within catch_height_m of the floor.
+        const SupportPolygon polygon = s.CurrentPolygon();
+        const SupportPolygon catching = s.CatchPolygon();
+        confirmed = s.detector.ConfirmTipping(s.state, polygon,
+                                              s.predictor.Predict(polygon, s.PredictorInput())) &&
+                    s.predictor.Predict(catching, s.PredictorInput()).falls;
+      }
       if (confirmed) {
         s.last_trigger = trigger;
         s.status.phase = FallPhase::kFalling;

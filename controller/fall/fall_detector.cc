@@ -1,5 +1,6 @@
 #include "controller/fall/fall_detector.h"
 
+#include <cmath>
 #include <span>
 
 #include "controller/solver/support_polygon.h"
@@ -31,6 +32,31 @@ FallTrigger FallDetector::Update(const RobotState& state) {
     cp_outside_since_s_ = -1.0;
   }
   return FallTrigger::kNone;
+}
+
+}  // namespace safefall
+
+namespace safefall {
+
+bool FallDetector::ConfirmTipping(const RobotState& state, const SupportPolygon& polygon,
+                                  const FallPrediction& prediction) const {
+  if (!prediction.valid || !prediction.falls) return false;
+  if (!state.has_cop) return false;
+  const Eigen::Vector2d& cop = state.p_W_cop;
+  double d = (cop - prediction.p_W_pivot).norm();
+  if (!prediction.pivot_is_vertex) {
+    // Distance to the line of the edge through the pivot.
+    for (int i = 0; i < polygon.size(); ++i) {
+      const Eigen::Vector2d a = polygon.vertex(i), b = polygon.vertex((i + 1) % polygon.size());
+      const Eigen::Vector2d ab = b - a;
+      const double t = (prediction.p_W_pivot - a).dot(ab) / ab.squaredNorm();
+      if (t < -1e-6 || t > 1.0 + 1e-6) continue;
+      if ((a + t * ab - prediction.p_W_pivot).norm() > 1e-6) continue;
+      d = std::abs(polygon.SignedDistanceToEdge(i, cop));
+      break;
+    }
+  }
+  return d <= config_.cop_edge_distance_m;
 }
 
 }  // namespace safefall
