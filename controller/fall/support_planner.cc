@@ -243,7 +243,10 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
   for (SupportAction a : {SupportAction::kLiftLeft, SupportAction::kLiftRight,
                           SupportAction::kStepLeft, SupportAction::kStepRight}) {
     SupportPlan c = Plan(a, in, data);
-    if (c.action != SupportAction::kNone && c.score > best.score + 1e-9) best = c;
+    // Steps are predicted less reliably than lifts (docs/controller.md): they must win clearly.
+    const bool step = a == SupportAction::kStepLeft || a == SupportAction::kStepRight;
+    const double bonus_needed = step && !in.target_heading_deg ? config_.step_score_margin_deg : 0;
+    if (c.action != SupportAction::kNone && c.score > best.score + bonus_needed + 1e-9) best = c;
   }
   return best;
 }

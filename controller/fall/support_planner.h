@@ -42,12 +42,14 @@ struct SupportPlannerConfig {
   int zone_radii = 4;                // grid over the zone
   int zone_directions = 16;
   std::vector<double> foot_yaws_deg = {-45.0, -22.5, 0.0, 22.5, 45.0};  // relative to stance
-  double lift_unload_time_s = 0.04;    // a lifted foot stops carrying load after this
-  double sole_clearance_m = 0.005;     // gap kept between soles
-  double body_half_width_m = 0.10;     // widens each object's angular interval
-  double fall_radius_m = 0.65;         // objects farther than this cannot be hit (≈ height)
-  double safe_clearance_deg = 35.0;    // "no action" is good enough above this
-  double not_falling_cost_deg = 45.0;  // target mode: cost of a candidate predicted not to fall
+  double lift_unload_time_s = 0.04;  // a lifted foot stops carrying load after this
+  double sole_clearance_m = 0.005;   // gap kept between soles
+  double body_half_width_m = 0.10;   // widens each object's angular interval
+  double fall_radius_m = 0.65;       // objects farther than this cannot be hit (≈ height)
+  double safe_clearance_deg = 35.0;  // "no action" is good enough above this
+  double not_falling_cost_deg = 45.0;
+  double step_score_margin_deg = 25.0;  // objects mode: a step must beat the others by this  //
+                                        // target mode: cost of a candidate predicted not to fall
 };
 
 struct SupportPlan {

@@ -1,0 +1,93 @@
+// FallPredictor on hand-made polygons and states: edge hinge, corner with/without the corner →
+// edge contact change (the paper's 114° vs 90°, §V-B), time to fall against the pendulum table.
+#include "controller/fall/fall_predictor.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "controller/heading.h"
+
+namespace safefall {
+namespace {
+
+SupportPolygon Foot() {  // 0.15 × 0.09 m sole, front edge at x = 0.1
+  SupportPolygon p;
+  const std::array<Eigen::Vector2d, 4> c = {Eigen::Vector2d(-0.05, 0.09),
+                                            Eigen::Vector2d(-0.05, 0.0), Eigen::Vector2d(0.1, 0.0),
+                                            Eigen::Vector2d(0.1, 0.09)};
+  EXPECT_TRUE(p.SetConvexHull(c));
+  return p;
+}
+
+FallPredictorInput State(const Eigen::Vector3d& c, const Eigen::Vector3d& v) {
+  FallPredictorInput in;
+  in.p_W_com = c;
+  in.v_W_com = v;
+  in.mass_kg = 5.3;
+  in.I_W_com = Eigen::Vector3d(0.05, 0.05, 0.01).asDiagonal();
+  in.p_W_origin = c.head<2>();
+  in.fallen_com_height_m = 0.12;
+  return in;
+}
+
+TEST(FallPredictor, ForwardTipAboutTheFrontEdgeFallsForward) {
+  const FallPredictor predictor;
+  const FallPrediction p = predictor.Predict(Foot(), State({0.09, 0.045, 0.27}, {0.2, 0, 0}));
+  ASSERT_TRUE(p.valid);
+  EXPECT_TRUE(p.falls);
+  EXPECT_FALSE(p.pivot_is_vertex);
+  EXPECT_NEAR(p.heading_deg, 0.0, 1.0);  // hinge: the outward normal of the front edge
+  EXPECT_GT(p.time_to_fall_s, 0.1);
+  EXPECT_LT(p.time_to_fall_s, 1.0);
+}
+
+TEST(FallPredictor, SubBarrierTiltSwingsBack) {
+  const FallPredictor predictor;
+  // CoM 4 cm behind the front edge, slow: the rigid body cannot get over the edge.
+  const FallPrediction p = predictor.Predict(Foot(), State({0.06, 0.045, 0.27}, {0.05, 0, 0}));
+  ASSERT_TRUE(p.valid);
+  EXPECT_FALSE(p.falls);
+}
+
+// The paper's case: CoM just behind and right of the front-right corner, moving forward slowly
+// (foot lifted on the right). A fixed corner contact sends it right-backward (> 100°, the
+// paper's 114° kind of prediction when the corner is kept); with the contact change onto the
+// right edge it falls right, along that edge's normal.
+TEST(FallPredictor, ContactChangeFromCornerToEdgeStopsTheBackwardSwing) {
+  const FallPredictorInput in = State({0.09, -0.015, 0.27}, {0.05, 0, 0});
+  FallPredictorConfig fixed;
+  fixed.model_contact_change = false;
+  const FallPrediction f = FallPredictor(fixed).Predict(Foot(), in);
+  const FallPrediction c = FallPredictor().Predict(Foot(), in);
+  ASSERT_TRUE(f.pivot_is_vertex);
+  ASSERT_TRUE(c.falls);
+  EXPECT_TRUE(c.contact_changed);
+  EXPECT_FALSE(f.contact_changed);
+  EXPECT_GT(std::abs(f.heading_deg - c.heading_deg), 1.0);  // the model change matters
+  EXPECT_NEAR(c.heading_deg, 90.0, 15.0);  // hinge about the right edge: its outward normal
+}
+
+TEST(FallPredictor, TimeToFallMatchesThePendulumTable) {
+  // FALL_CONTROL §1.3: l = 0.27 m, θ0 = 10°, θ̇0 = 0.5 rad/s → 0.42 s to the floor (90°); our end
+  // is the CoM at 0.12 m (≈ 64°), earlier. Point mass, hinge.
+  FallPredictorConfig cfg;
+  cfg.use_body_inertia = false;
+  const double l = 0.27, th = 10.0 / kDegPerRad;
+  const Eigen::Vector3d c(0.1 + l * std::sin(th), 0.045, l * std::cos(th));
+  const Eigen::Vector3d v(0.5 * l * std::cos(th), 0.0, -0.5 * l * std::sin(th));
+  const FallPrediction p = FallPredictor(cfg).Predict(Foot(), State(c, v));
+  ASSERT_TRUE(p.falls);
+  EXPECT_GT(p.time_to_fall_s, 0.25);
+  EXPECT_LT(p.time_to_fall_s, 0.42);
+}
+
+TEST(FallPredictor, LipmTimeToDistance) {
+  EXPECT_NEAR(FallPredictor::LipmTimeToDistance_s(0.01, 0.01 * std::exp(1.0), 6.0), 1.0 / 6.0,
+              1e-12);
+  EXPECT_TRUE(std::isinf(FallPredictor::LipmTimeToDistance_s(0.0, 0.1, 6.0)));
+}
+
+}  // namespace
+}  // namespace safefall

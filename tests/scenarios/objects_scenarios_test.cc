@@ -1,0 +1,53 @@
+// Scenario (f): objects in the default fall path, `auto` against no control.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "controller/heading.h"
+#include "tests/scenarios/scenario_util.h"
+
+namespace safefall {
+namespace {
+
+constexpr double kForward_N = 1.2 * 8.5;  // 1.2 × the smallest toppling steady push (forward)
+constexpr double kObjectDistance_m = 0.35;
+
+// Object in the default path: hit without control, missed with auto (binary, no tolerance).
+TEST(Scenario, F_ObjectInTheDefaultPathIsMissedWithAuto) {
+  TrialRequest req = SteadyPush("stand", 0.0, kForward_N);
+  req.objects.push_back({"vase", kObjectDistance_m, 0.0, 0.06, 0.3, 1.0});
+  const TrialResult none = RunScenario(req, "f_none");
+  req.controller.support_action = SupportAction::kAuto;
+  const TrialResult aut = RunScenario(req, "f_auto");
+  ASSERT_TRUE(none.fell);
+  ASSERT_TRUE(aut.fell);
+  EXPECT_EQ(none.objects_hit.size(), 1u);
+  EXPECT_TRUE(aut.objects_hit.empty()) << "auto used " << aut.support_action_used;
+  EXPECT_NE(aut.support_action_used, "none");
+}
+
+// Over 8 push headings, an object placed where the uncontrolled fall goes: auto never hits
+// more objects than no control, and misses the object in at least half of the headings.
+TEST(Scenario, F_AutoNeverWorseThanNoneOverEightHeadings) {
+  int auto_misses = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double push_heading = -180.0 + 45.0 * k;
+    const double force =
+        std::abs(std::remainder(push_heading, 180.0)) > 1.0 ? 1.8 * kForward_N : kForward_N;
+    TrialRequest req = SteadyPush("stand", push_heading, force);
+    const TrialResult probe = RunScenario(req, "f8_probe_" + std::to_string(k));
+    ASSERT_TRUE(probe.fell) << push_heading;
+    const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe.fall_heading_deg);
+    req.objects.push_back(
+        {"obj", kObjectDistance_m * d.x(), kObjectDistance_m * d.y(), 0.06, 0.3, 1.0});
+    const TrialResult none = RunScenario(req, "f8_none_" + std::to_string(k));
+    req.controller.support_action = SupportAction::kAuto;
+    const TrialResult aut = RunScenario(req, "f8_auto_" + std::to_string(k));
+    EXPECT_LE(aut.objects_hit.size(), none.objects_hit.size()) << "push " << push_heading;
+    if (aut.objects_hit.empty()) ++auto_misses;
+  }
+  EXPECT_GE(auto_misses, 4);
+}
+
+}  // namespace
+}  // namespace safefall

@@ -1,0 +1,122 @@
+// The paper's experiments (§V-B, Figs. 9–13) as scenario tests on the real MuJoCo model, with
+// the paper's steady push (release_on_trigger) sized relative to the smallest steady push that
+// topples the robot. Each expectation states its tolerance and why.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "controller/heading.h"
+#include "tests/scenarios/scenario_util.h"
+
+namespace safefall {
+namespace {
+
+// Measured once (bisection, 0.1 N): standing robot pushed from behind, and single support on the
+// left leg pushed from the left. Recomputed by the ThresholdsAreWhereTheyWereMeasured test.
+constexpr double kStandForwardMin_N = 8.5;
+constexpr double kSingleLeftLateralMin_N = 4.8;
+constexpr double kForceFactor = 1.2;  // 20 % above the smallest toppling push
+
+TrialRequest Forward(SupportAction a) {
+  TrialRequest r = SteadyPush("stand", 0.0, kForceFactor * kStandForwardMin_N);
+  r.controller.support_action = a;
+  return r;
+}
+
+TEST(Scenario, ThresholdsAreWhereTheyWereMeasured) {
+  // ±0.5 N: the constants above are what the tests are sized from.
+  EXPECT_NEAR(SmallestToppling_N("stand", 0.0, 6.0, 12.0, 5), kStandForwardMin_N, 0.5);
+  EXPECT_NEAR(SmallestToppling_N("single_support_left", 90.0, 3.0, 10.0, 5),
+              kSingleLeftLateralMin_N, 0.5);
+}
+
+// (a) Tolerance 10°: an axis push has no sideways component; the foot edges keep it straight.
+TEST(Scenario, A_NoControlFallsForward) {
+  const TrialResult r = RunScenario(Forward(SupportAction::kNone), "a_none");
+  ASSERT_TRUE(r.fell);
+  EXPECT_LE(std::abs(*r.fall_heading_deg), 10.0);
+  ASSERT_TRUE(r.predicted_heading_deg);
+  EXPECT_LE(HeadingDistanceDeg(*r.predicted_heading_deg, *r.fall_heading_deg), 10.0);
+}
+
+// (b) Lifting bends the fall toward the lifted side. Paper ≈ 90°; here the steady push leaves
+// forward momentum at the trigger, so we require ≥ 30° of bend (3× the (a) tolerance) and
+// mirror symmetry within 5°.
+TEST(Scenario, B_LiftingAFootBendsTheFallToThatSide) {
+  const TrialResult right = RunScenario(Forward(SupportAction::kLiftRight), "b_lift_right");
+  const TrialResult left = RunScenario(Forward(SupportAction::kLiftLeft), "b_lift_left");
+  ASSERT_TRUE(right.fell);
+  ASSERT_TRUE(left.fell);
+  EXPECT_EQ(right.support_action_used, "lift_right");
+  EXPECT_GE(*right.fall_heading_deg, 30.0);
+  EXPECT_LE(*right.fall_heading_deg, 120.0);
+  EXPECT_LE(*left.fall_heading_deg, -30.0);
+  EXPECT_NEAR(*right.fall_heading_deg, -*left.fall_heading_deg, 5.0);
+  // Prediction within 15° (the accuracy aim).
+  EXPECT_LE(HeadingDistanceDeg(*right.predicted_heading_deg, *right.fall_heading_deg), 15.0);
+}
+
+// (c) Inertia shaping toward 0° after the lift brings the fall back toward forward: at least 5°
+// closer than (b) (beyond the run-to-run spread, which is 0 — trials are deterministic — and
+// beyond the ±2° a different push force changes (b)).
+TEST(Scenario, C_LiftPlusInertiaShapingTowardForward) {
+  const TrialResult lift = RunScenario(Forward(SupportAction::kLiftRight), "c_lift_right");
+  TrialRequest req = Forward(SupportAction::kLiftRight);
+  req.controller.inertia_shaping = true;
+  req.controller.target_heading_deg = 0.0;
+  const TrialResult shaped = RunScenario(req, "c_lift_right_shaping_0");
+  ASSERT_TRUE(lift.fell);
+  ASSERT_TRUE(shaped.fell);
+  EXPECT_LE(std::abs(*shaped.fall_heading_deg), std::abs(*lift.fall_heading_deg) - 5.0);
+}
+
+// (d) Single support on the left leg, pushed from the left: falls right (±15°: the support
+// foot's right edge is the hinge); inertia shaping alone with targets 0°, 45°, 90° orders the
+// headings, each ≥ 10° apart from the next.
+TEST(Scenario, D_InertiaShapingAloneOrdersTheFall) {
+  const double F = 1.5 * kSingleLeftLateralMin_N;  // the foot-catch makes 1.2× marginal
+  const TrialResult none = RunScenario(SteadyPush("single_support_left", 90.0, F), "d_none");
+  ASSERT_TRUE(none.fell);
+  EXPECT_NEAR(*none.fall_heading_deg, 90.0, 15.0);
+  double h[3];
+  const double targets[3] = {0.0, 45.0, 90.0};
+  for (int i = 0; i < 3; ++i) {
+    TrialRequest req = SteadyPush("single_support_left", 90.0, F);
+    req.controller.inertia_shaping = true;
+    req.controller.target_heading_deg = targets[i];
+    const TrialResult r =
+        RunScenario(req, "d_shaping_" + std::to_string(static_cast<int>(targets[i])));
+    ASSERT_TRUE(r.fell) << targets[i];
+    h[i] = *r.fall_heading_deg;
+  }
+  EXPECT_LE(h[0] + 10.0, h[1]);
+  EXPECT_LE(h[1] + 10.0, h[2]);
+}
+
+// (e) Single support, stepping with the right foot toward +45° and +135°: the planner picks
+// different steps and the support polygon grows to a pentagon-like hull (≥ 5 vertices) after
+// landing; the headings are ordered (45° target left of the 135° one). The effect is small in
+// this model (see docs/controller.md), so only the order and the polygon change are asserted.
+TEST(Scenario, E_SteppingChangesThePolygonAndTheFall) {
+  const double F = 2.5 * kSingleLeftLateralMin_N;  // trigger before the right foot lands
+  double h[2];
+  const double targets[2] = {45.0, 135.0};
+  for (int i = 0; i < 2; ++i) {
+    TrialRequest req = SteadyPush("single_support_left", 90.0, F);
+    req.controller.support_action = SupportAction::kStepRight;
+    req.controller.target_heading_deg = targets[i];
+    const TrialResult r =
+        RunScenario(req, "e_step_right_" + std::to_string(static_cast<int>(targets[i])));
+    ASSERT_TRUE(r.fell);
+    EXPECT_EQ(r.support_action_used, "step_right");
+    h[i] = *r.fall_heading_deg;
+    std::size_t max_vertices = 0;
+    for (const TrackSample& s : r.com_track)
+      max_vertices = std::max(max_vertices, s.support_polygon_W.size());
+    EXPECT_GE(max_vertices, 5u) << targets[i];
+  }
+  EXPECT_LT(h[0], h[1]);
+}
+
+}  // namespace
+}  // namespace safefall
