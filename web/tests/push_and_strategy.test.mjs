@@ -137,6 +137,17 @@ test('drag on the robot pushes it in the drag direction; space pauses', { timeou
   await until(async () => (await page.textContent('#pause-btn')) === 'Resume', { what: 'Resume button while paused' });
   await page.keyboard.press(' ');
   await until(async () => (await api(server, 'GET', '/api/v1/state')).paused === false, { what: 'resumed by space' });
+  // r resets (the last pose), p pushes with the panel's values.
+  await page.keyboard.press('r');
+  await until(async () => (await page.textContent('#event-log')).includes('reset'), { what: 'reset event after r' });
+  await page.fill('#push-heading', '-90');
+  await page.locator('#scene').focus();
+  await page.keyboard.press('p');
+  const byKey = await until(async () => {
+    const p = (await api(server, 'GET', '/api/v1/state')).push;
+    return p && p.active ? p : null;
+  }, { timeout_ms: 5000, period_ms: 50, what: 'push from the p key' });
+  assert.equal(byKey.heading_deg, -90);
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
