@@ -99,7 +99,9 @@ double SupportPlanner::Score(double heading_deg, bool falls, const PlannerInput&
                               : config_.not_falling_cost_deg;
     return -cost;
   }
-  if (!falls) return 1e6;  // not falling avoids every object
+  // A candidate predicted not to fall is scored by where it leans (conservative: the prediction
+  // of recovery is the least reliable one).
+  (void)falls;
   const double s = Clearance_deg(heading_deg, in);
   return std::isinf(s) ? 1e6 : s;
 }
@@ -242,6 +244,8 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
   if (!in.target_heading_deg && best.score >= config_.safe_clearance_deg) return best;
   for (SupportAction a : {SupportAction::kLiftLeft, SupportAction::kLiftRight,
                           SupportAction::kStepLeft, SupportAction::kStepRight}) {
+    const bool is_step = a == SupportAction::kStepLeft || a == SupportAction::kStepRight;
+    if (is_step && !config_.auto_considers_steps) continue;
     SupportPlan c = Plan(a, in, data);
     // Steps are predicted less reliably than lifts (docs/controller.md): they must win clearly.
     const bool step = a == SupportAction::kStepLeft || a == SupportAction::kStepRight;

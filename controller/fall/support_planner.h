@@ -48,8 +48,10 @@ struct SupportPlannerConfig {
   double fall_radius_m = 0.65;       // objects farther than this cannot be hit (≈ height)
   double safe_clearance_deg = 35.0;  // "no action" is good enough above this
   double not_falling_cost_deg = 45.0;
-  double step_score_margin_deg = 25.0;  // objects mode: a step must beat the others by this  //
-                                        // target mode: cost of a candidate predicted not to fall
+  double step_score_margin_deg = 25.0;
+  // auto among lifts only: the step outcome is predicted too poorly so far (docs/controller.md).
+  bool auto_considers_steps = false;  // objects mode: a step must beat the others by this  //
+                                      // target mode: cost of a candidate predicted not to fall
 };
 
 struct SupportPlan {
