@@ -121,14 +121,14 @@ std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
   scene_xml.insert(end, ObjectGeomsXml(objects));
 
   // The same object set yields the same model: cache by the generated text.
+  // The lock is held through the load: concurrent workers asking for the same scene wait for
+  // the first one's model instead of compiling (and racing on the temporary files) themselves.
   static std::mutex cache_mutex;
   static std::map<std::string, std::weak_ptr<const mjModel>> cache;
   const std::string key = model_dir + '\n' + scene_xml;
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex);
-    if (auto it = cache.find(key); it != cache.end()) {
-      if (auto model = it->second.lock()) return Resolve(std::move(model), objects, error);
-    }
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  if (auto it = cache.find(key); it != cache.end()) {
+    if (auto model = it->second.lock()) return Resolve(std::move(model), objects, error);
   }
 
   // MuJoCo resolves <include> relative to the file it loads, so the generated scene goes to a
@@ -151,13 +151,10 @@ std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
   }
   std::shared_ptr<const mjModel> model(
       raw, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex);
-    for (auto it = cache.begin(); it != cache.end();) {
-      it = it->second.expired() ? cache.erase(it) : std::next(it);
-    }
-    cache[key] = model;
+  for (auto it = cache.begin(); it != cache.end();) {
+    it = it->second.expired() ? cache.erase(it) : std::next(it);
   }
+  cache[key] = model;
   return Resolve(std::move(model), objects, error);
 }
 

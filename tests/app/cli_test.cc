@@ -14,14 +14,14 @@
 
 namespace {
 
-struct Run {
+struct ExecResult {
   int status = -1;
   std::string out;  // stdout + stderr
 };
 
-Run Exec(const std::string& args) {
+ExecResult Exec(const std::string& args) {
   const std::string cmd = std::string(SAFEFALL_BINARY) + " " + args + " 2>&1";
-  Run r;
+  ExecResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
@@ -32,18 +32,29 @@ Run Exec(const std::string& args) {
   return r;
 }
 
-std::string TempDir() {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("safefall-cli-" + std::to_string(::getpid()) + "-" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+// A fresh directory per test, removed when the test ends.
+class ScopedTempDir {
+ public:
+  ScopedTempDir()
+      : path_(std::filesystem::temp_directory_path() /
+              ("safefall-cli-" + std::to_string(::getpid()) + "-" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    std::filesystem::create_directories(path_);
+  }
+  ~ScopedTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  std::string str() const { return path_.string(); }
+
+ private:
+  std::filesystem::path path_;
+};
 
 TEST(Cli, EveryCommandHasHelp) {
   for (const char* c :
        {"--help", "serve --help", "trial --help", "sweep --help", "sweep-merge --help"}) {
-    const Run r = Exec(c);
+    const ExecResult r = Exec(c);
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("usage"), std::string::npos) << c;
   }
@@ -51,7 +62,7 @@ TEST(Cli, EveryCommandHasHelp) {
 }
 
 TEST(Cli, TrialPrintsTheResult) {
-  const Run r =
+  const ExecResult r =
       Exec("trial --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 20, \"duration_s\": 0.3}}'");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -63,7 +74,7 @@ TEST(Cli, TrialPrintsTheResult) {
 }
 
 TEST(Cli, BadTrialRequestNamesTheFieldAndFails) {
-  const Run r = Exec(
+  const ExecResult r = Exec(
       "trial --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 9000, \"duration_s\": 0.3}}'");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("force_N"), std::string::npos) << r.out;
@@ -73,25 +84,32 @@ TEST(Cli, BadTrialRequestNamesTheFieldAndFails) {
 }
 
 TEST(Cli, ModelThatFailsToLoadPrintsMujocosError) {
-  const std::string dir = TempDir();
+  const ScopedTempDir temp;
+  const std::string dir = temp.str();
+  // The robot loads (the controller's kinematics need it), the scene does not.
+  std::filesystem::copy_file(SAFEFALL_MODEL_DIR "/nao.xml", dir + "/nao.xml",
+                             std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir + "/scene.xml")
       << "<mujoco><worldbody><geom type=\"bogus\"/></worldbody></mujoco>";
-  std::ofstream(dir + "/nao.xml") << "<mujoco/>";
-  const Run r = Exec("trial --model-dir " + dir +
-                     " --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 20, "
-                     "\"duration_s\": 0.3}}'");
+  const ExecResult r = Exec("trial --model-dir " + dir +
+                            " --json '{\"push\": {\"heading_deg\": 0, \"force_N\": 20, "
+                            "\"duration_s\": 0.3}}'");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("MuJoCo"), std::string::npos) << r.out;
 }
 
 TEST(Cli, ShardedSweepMergesToTheFullSweep) {
-  const std::string dir = TempDir();
+  const ScopedTempDir temp;
+  const std::string dir = temp.str();
   const std::string common =
       " --headings 0,90,180,-90 --forces 20 --quiet --threads 2 --model-dir " SAFEFALL_MODEL_DIR;
-  ASSERT_EQ(Exec("sweep" + common + " --out " + dir + "/full.jsonl").status, 0);
-  ASSERT_EQ(Exec("sweep" + common + " --shard 0/2 --out " + dir + "/s0.jsonl").status, 0);
-  ASSERT_EQ(Exec("sweep" + common + " --shard 1/2 --out " + dir + "/s1.jsonl").status, 0);
-  const Run merge =
+  for (const std::string& args :
+       {" --out " + dir + "/full.jsonl", " --shard 0/2 --out " + dir + "/s0.jsonl",
+        " --shard 1/2 --out " + dir + "/s1.jsonl"}) {
+    const ExecResult r = Exec("sweep" + common + args);
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  const ExecResult merge =
       Exec("sweep-merge " + dir + "/s0.jsonl " + dir + "/s1.jsonl --out " + dir + "/merged.jsonl");
   ASSERT_EQ(merge.status, 0) << merge.out;
   // Same trials, same outcomes, as the unsharded sweep (lines ordered by index after merging).

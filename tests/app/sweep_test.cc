@@ -7,6 +7,7 @@
 #include <set>
 
 #include "server/app/fall_map.h"
+#include "server/sim/simulation.h"
 
 namespace safefall {
 namespace {
