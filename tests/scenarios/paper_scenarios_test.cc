@@ -120,3 +120,24 @@ TEST(Scenario, E_SteppingChangesThePolygonAndTheFall) {
 
 }  // namespace
 }  // namespace safefall
+
+namespace safefall {
+namespace {
+
+// 30 Hz (nao_hardware: latency, noise, no ground-truth pose → IMU + anchor-foot estimate): the
+// controller still triggers, predicts forward within 15° and executes the lift; the bend is
+// much smaller than at 1 kHz (measured 1.4° vs 48°, docs/controller.md), so only "not the
+// other way" (≥ −2°) is asserted.
+TEST(Scenario, ThirtyHertzHardwareProfileStillTriggersAndLifts) {
+  TrialRequest req = Forward(SupportAction::kLiftRight);
+  req.profile = Profile::NaoHardware();
+  const TrialResult r = RunScenario(req, "hw_lift_right");
+  ASSERT_TRUE(r.fell);
+  ASSERT_TRUE(r.trigger_time_s);
+  EXPECT_EQ(r.support_action_used, "lift_right");
+  EXPECT_LE(std::abs(*r.default_heading_deg), 15.0);
+  EXPECT_GE(*r.fall_heading_deg, -2.0);
+}
+
+}  // namespace
+}  // namespace safefall
