@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "controller/heading.h"
 #include "tests/scenarios/scenario_util.h"
@@ -49,6 +50,35 @@ TEST(Scenario, F_AutoNeverWorseThanNoneOverEightHeadings) {
     if (aut.objects_hit.empty()) ++auto_misses;
   }
   EXPECT_GE(auto_misses, 2);
+}
+
+}  // namespace
+}  // namespace safefall
+
+namespace safefall {
+namespace {
+
+// No trigger after pushes the robot survives, and a trigger before every fall: random short
+// pushes (fixed seed, 2–35 N × 0.05–0.3 s, any heading, no release) straddling the threshold.
+TEST(Scenario, RandomPushesTriggerIfAndOnlyIfTheRobotFalls) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> heading(-180.0, 180.0), force(2.0, 35.0),
+      duration(0.05, 0.3);
+  int survived = 0, fell = 0;
+  for (int i = 0; i < 16; ++i) {
+    TrialRequest req;
+    req.push.heading_deg = heading(rng);
+    req.push.force_N = force(rng);
+    req.push.duration_s = duration(rng);
+    TrialResult r;
+    SimError e;
+    ASSERT_TRUE(RunTrial(req, SAFEFALL_MODEL_DIR, &r, &e)) << e.message;
+    EXPECT_EQ(r.trigger_time_s.has_value(), r.fell)
+        << req.push.heading_deg << "° " << req.push.force_N << " N " << req.push.duration_s << " s";
+    (r.fell ? fell : survived)++;
+  }
+  EXPECT_GE(survived, 3);  // the sample really straddles the threshold
+  EXPECT_GE(fell, 3);
 }
 
 }  // namespace
