@@ -58,6 +58,18 @@ struct TrackSample {
   double lean_rad = 0.0;
 };
 
+struct BodyPose {
+  std::string name;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
+};
+
+// The robot's body poses at one instant of a trial (for replay in the viewer).
+struct TrialFrame {
+  double t_s = 0.0;
+  std::vector<BodyPose> bodies;
+};
+
 struct TrialEvent {
   double t_s = 0.0;
   std::string event;   // "push_started", "fall_detected", "action_started", "fallen", ...
@@ -79,14 +91,9 @@ struct TrialResult {
   bool inertia_shaping = false;
   std::vector<std::string> objects_hit;
   std::vector<TrackSample> com_track;
+  std::vector<TrialFrame> frames;  // body poses at ≈ 30 Hz, same clock as com_track
   std::vector<TrialEvent> events;
   TrialRequest request;  // echo of what was run
-};
-
-struct BodyPose {
-  std::string name;
-  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
-  Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
 };
 
 struct PushStatus {

@@ -268,6 +268,8 @@ Simulation::ModelInfo Simulation::DescribeModel() const {
     const int type = m->geom_type[g];
     if (type < 0 || type > 7 || type == mjGEOM_HFIELD || type == mjGEOM_MESH) continue;
     GeomInfo gi;
+    const int obj = impl_->scene->ObjectOfGeom(g);
+    gi.name = obj >= 0 ? "object:" + impl_->scene->objects[obj].name : name_of(mjOBJ_GEOM, g);
     gi.body = m->geom_bodyid[g] == 0 ? "world" : name_of(mjOBJ_BODY, m->geom_bodyid[g]);
     gi.type = kTypes[type];
     gi.size.assign(m->geom_size + 3 * g, m->geom_size + 3 * g + 3);

@@ -70,6 +70,7 @@ class Simulation {
 
   // Scene description for the viewer (API.md GET /api/v1/model) in plain structs.
   struct GeomInfo {
+    std::string name;  // MJCF name ("" if unnamed); objects are "object:<object name>"
     std::string body;  // "world" for static geoms
     std::string type;  // box | sphere | capsule | cylinder | plane
     std::vector<double> size;

@@ -15,6 +15,7 @@ void TrialRecorder::Start(const MujocoWorld& world, const TrialRequest& request,
   taken_ = false;
   start_s_ = world.time_s();
   next_sample_s_ = start_s_;
+  next_frame_s_ = start_s_;
   push_end_s_ = start_s_ + request.push.duration_s;
   p_W_com_start_ = world.RobotCom();
   AddEvent(start_s_, "push_started");
@@ -37,6 +38,19 @@ void TrialRecorder::Sample(const MujocoWorld& world, const RobotState& state) {
   result_.com_track.push_back(std::move(s));
 }
 
+void TrialRecorder::SampleFrame(const MujocoWorld& world) {
+  const mjModel* m = world.model();
+  const mjData* d = world.data();
+  TrialFrame frame;
+  frame.t_s = world.time_s() - start_s_;
+  for (int b = world.scene().robot_first_body; b < m->nbody; ++b) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    frame.bodies.push_back(
+        {name ? name : "", Eigen::Vector3d(d->xpos + 3 * b), Eigen::Vector4d(d->xquat + 4 * b)});
+  }
+  result_.frames.push_back(std::move(frame));
+}
+
 void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
                          const FallStatus& status, bool push_active) {
   if (!active_) return;
@@ -44,6 +58,10 @@ void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
   if (t + 1e-9 >= next_sample_s_) {
     Sample(world, state);
     next_sample_s_ += config_.sample_period_s;
+  }
+  if (t + 1e-9 >= next_frame_s_) {
+    SampleFrame(world);
+    next_frame_s_ += config_.frame_period_s;
   }
   if (status.trigger_time_s && !result_.trigger_time_s) {
     result_.trigger_time_s = *status.trigger_time_s - start_s_;
@@ -62,6 +80,7 @@ void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
 void TrialRecorder::Finish(const MujocoWorld& world, const FallStatus& status, bool fell) {
   const double t = world.time_s();
   Sample(world, RobotState{});  // final CoM sample (support quantities are meaningless now)
+  SampleFrame(world);
   result_.fell = fell;
   result_.fall_end_time_s = t - start_s_;
   const Eigen::Vector3d d = world.RobotCom() - p_W_com_start_;

@@ -15,6 +15,7 @@ namespace safefall {
 
 struct TrialRecorderConfig {
   double sample_period_s = 0.01;
+  double frame_period_s = 1.0 / 30.0;  // body poses for replay
   double fallen_com_height_fraction = 0.45;
   double survive_after_push_s = 3.0;  // no fall this long after the push ends: survived
   double max_time_s = 3.0;            // hard bound from the push start
@@ -36,11 +37,12 @@ class TrialRecorder {
  private:
   void Finish(const MujocoWorld& world, const FallStatus& status, bool fell);
   void Sample(const MujocoWorld& world, const RobotState& state);
+  void SampleFrame(const MujocoWorld& world);
 
   TrialRecorderConfig config_;
   TrialResult result_;
   bool active_ = false, finished_ = false, taken_ = true;
-  double start_s_ = 0.0, next_sample_s_ = 0.0, push_end_s_ = 0.0;
+  double start_s_ = 0.0, next_sample_s_ = 0.0, next_frame_s_ = 0.0, push_end_s_ = 0.0;
   Eigen::Vector3d p_W_com_start_ = Eigen::Vector3d::Zero();
   bool was_fallen_phase_ = false;
 };
