@@ -18,6 +18,8 @@ using nlohmann::json;
 
 constexpr std::string_view kApiPrefix = "/api/v1/";
 constexpr std::size_t kDefaultTrialListLimit = 100;
+constexpr auto kLingerTime = std::chrono::seconds(1);
+constexpr std::size_t kMaxDrainBytes = 1024 * 1024;
 
 std::chrono::steady_clock::duration Seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -52,7 +54,9 @@ void HttpSession::DoRead() {
 
 void HttpSession::OnRead(beast::error_code ec, std::size_t /*bytes*/) {
   if (ec == http::error::end_of_stream) return DoClose();
-  if (ec == net::error::operation_aborted || ec == beast::error::timeout) return DoClose();
+  if (ec == net::error::operation_aborted || ec == beast::error::timeout) {
+    return stream_.close();
+  }
   busy_ = true;
   version_ = 11;
   keep_alive_ = false;
@@ -125,8 +129,8 @@ void HttpSession::Upgrade(Request request, const std::string& path) {
 bool HttpSession::CheckMutationAllowed(const Request& request) {
   const ApiServerOptions& o = server_.options;
   if (!o.token.empty()) {
-    const std::string_view given = BearerToken(ToString(request[http::field::authorization]));
-    if (!TokenEquals(o.token, given)) {
+    const std::string header = ToString(request[http::field::authorization]);
+    if (!TokenEquals(o.token, BearerToken(header))) {
       SendError({"unauthorized", "this request needs the header 'Authorization: Bearer <token>'",
                  "Authorization"});
       return false;
@@ -315,15 +319,36 @@ void HttpSession::OnWrite(bool close, beast::error_code ec, std::size_t /*bytes*
 
 void HttpSession::DoClose() {
   busy_ = false;
+  if (closing_) return;
+  closing_ = true;
   beast::error_code ec;
   stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
-  stream_.close();
+  if (ec) return stream_.close();
+  // Lingering close: read (and drop) what the client still sends, e.g. the rest of a body
+  // refused with 413, until it closes or the linger time passes. Closing with unread input
+  // would make the kernel reset the connection, and the client could lose our response.
+  stream_.expires_after(kLingerTime);
+  Drain();
+}
+
+void HttpSession::Drain() {
+  stream_.async_read_some(net::buffer(drain_buffer_),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                            self->drained_bytes_ += n;
+                            if (ec || self->drained_bytes_ > kMaxDrainBytes)
+                              return self->stream_.close();
+                            self->Drain();
+                          });
 }
 
 void HttpSession::Shutdown() {
   net::dispatch(stream_.get_executor(), [self = shared_from_this()]() {
     self->close_after_ = true;
-    if (!self->busy_) self->DoClose();  // idle keep-alive connection: the read is cancelled
+    // An idle keep-alive connection (waiting for a request): cancel its read and close.
+    if (!self->busy_ && !self->closing_) {
+      self->closing_ = true;
+      self->stream_.close();
+    }
   });
 }
 

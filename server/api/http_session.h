@@ -4,6 +4,7 @@
 // and hands WebSocket upgrades of /api/v1/ws (after the Origin and token checks) to WsSession.
 #pragma once
 
+#include <array>
 #include <boost/beast/http.hpp>
 #include <memory>
 #include <optional>
@@ -39,6 +40,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void Send(Response response);
   void OnWrite(bool close, beast::error_code ec, std::size_t bytes);
   void DoClose();
+  void Drain();
 
   beast::tcp_stream stream_;
   ApiServer::Impl& server_;
@@ -50,6 +52,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool keep_alive_ = true;    // of the request being handled
   unsigned version_ = 11;
   std::string allow_;  // Allow header for 405
+  bool closing_ = false;
+  std::array<char, 4096> drain_buffer_{};
+  std::size_t drained_bytes_ = 0;
 };
 
 }  // namespace safefall

@@ -21,7 +21,7 @@ constexpr double kRoundFine = 1e6;
 constexpr double kRoundForce = 1e3;
 
 double Round(double x, double scale = kRoundFine) {
-  if (!std::isfinite(x)) return 0.0;  // never emit NaN/Inf (they are not JSON)
+  if (!std::isfinite(x)) return 0.0;           // never emit NaN/Inf (they are not JSON)
   return std::round(x * scale) / scale + 0.0;  // + 0.0: no "-0.0" in the output
 }
 
