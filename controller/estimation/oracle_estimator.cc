@@ -67,47 +67,55 @@ void OracleEstimator::UpdateFromImu(const SensorFrame& sensors, BalanceInput& in
                                  Eigen::AngleAxisd(sensors.roll_rad, Eigen::Vector3d::UnitX()))
                                     .toRotationMatrix();
   UpdateKinematics(*model_, data_, sensors.q_rad);
-  // Anchor foot: the one with more FSR force (keep the previous one when both are unloaded).
+  // Anchor foot: the one with more FSR force, with hysteresis (a switch needs
+  // anchor_switch_ratio × the current foot's force) so equal loading does not flip it each tick.
   double force[2] = {0.0, 0.0};
   for (int f = 0; f < kNumFsrs; ++f) force[f < kRFsrFL ? 0 : 1] += sensors.fsr_N[f];
   int side = force[1] > force[0] ? 1 : 0;
-  if (force[0] + force[1] < config_.balance.cop.min_foot_force_N && anchor_side_ >= 0)
-    side = anchor_side_;
-  // Sole corners with the torso at the origin but world-oriented (attitude frame).
-  const Side s = side == 0 ? Side::kLeft : Side::kRight;
-  const Eigen::Isometry3d& X_T_A = FootPose_T(data_, s);
-  const SoleRectangle& sole = model_->Sole(s);
-  std::array<Eigen::Vector3d, 4> c;
-  for (int i = 0; i < 4; ++i) c[i] = R_W_T * (X_T_A * sole.corners_A[i]);
-  int lo = 0;
-  for (int i = 1; i < 4; ++i)
-    if (c[i].z() < c[lo].z()) lo = i;
-  int feature = lo;
-  Eigen::Vector3d p_C = c[lo];
-  double zmax = c[0].z();
-  for (int i = 1; i < 4; ++i) zmax = std::max(zmax, c[i].z());
-  if (zmax - c[lo].z() < config_.flat_tolerance_m) {
-    feature = 8;
-    p_C = 0.25 * (c[0] + c[1] + c[2] + c[3]);
-  } else {
+  if (anchor_side_ >= 0) {
+    const int other = 1 - anchor_side_;
+    side = force[other] > config_.anchor_switch_ratio * force[anchor_side_] ? other : anchor_side_;
+  }
+  // Sole corners in the attitude frame (torso at the origin, world-oriented).
+  auto corners = [&](int foot) {
+    const Side s = foot == 0 ? Side::kLeft : Side::kRight;
+    const Eigen::Isometry3d& X_T_A = FootPose_T(data_, s);
+    std::array<Eigen::Vector3d, 4> c;
+    for (int i = 0; i < 4; ++i) c[i] = R_W_T * (X_T_A * model_->Sole(s).corners_A[i]);
+    return c;
+  };
+  // Contact feature: 0–3 the lowest corner, 4 + i the lowest edge (i, i + 1), 8 flat (centre).
+  auto lowest_feature = [&](const std::array<Eigen::Vector3d, 4>& c) {
+    int lo = 0;
+    for (int i = 1; i < 4; ++i)
+      if (c[i].z() < c[lo].z()) lo = i;
+    double zmax = c[0].z();
+    for (int i = 1; i < 4; ++i) zmax = std::max(zmax, c[i].z());
+    if (zmax - c[lo].z() < config_.flat_tolerance_m) return 8;
     const int next = (lo + 1) % 4, prev = (lo + 3) % 4;
     const int other = c[next].z() < c[prev].z() ? next : prev;
-    if (c[other].z() - c[lo].z() < config_.edge_tolerance_m) {
-      const int first = other == next ? lo : prev;
-      feature = 4 + first;
-      p_C = 0.5 * (c[lo] + c[other]);
-    }
-  }
-  Eigen::Vector3d p_W_T;
+    if (c[other].z() - c[lo].z() < config_.edge_tolerance_m) return 4 + (other == next ? lo : prev);
+    return lo;
+  };
+  auto point_of = [](const std::array<Eigen::Vector3d, 4>& c, int feature) -> Eigen::Vector3d {
+    if (feature == 8) return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+    if (feature >= 4) return 0.5 * (c[feature - 4] + c[(feature - 3) % 4]);
+    return c[feature];
+  };
+  const std::array<Eigen::Vector3d, 4> c_new = corners(side);
+  const int feature = lowest_feature(c_new);
+  const Eigen::Vector3d p_C = point_of(c_new, feature);
   if (anchor_side_ < 0) {
     // First tick: torso above the world origin (x, y unknown without ground truth).
-    p_W_T = Eigen::Vector3d(0.0, 0.0, -p_C.z());
-    p_W_anchor_ = p_C.head<2>() + p_W_T.head<2>();
+    p_W_anchor_ = p_C.head<2>();
   } else if (side != anchor_side_ || feature != anchor_feature_) {
-    // Re-anchor at the new feature's position in the previous torso estimate.
-    p_W_anchor_ = p_C.head<2>() + last_p_W_torso_.head<2>();
+    // Re-anchor: the old contact point (still on the floor this tick) places the torso, which
+    // places the new contact point in the world.
+    const Eigen::Vector3d p_C_old = point_of(corners(anchor_side_), anchor_feature_);
+    const Eigen::Vector2d p_W_T_now = p_W_anchor_ - p_C_old.head<2>();
+    p_W_anchor_ = p_C.head<2>() + p_W_T_now;
   }
-  p_W_T = Eigen::Vector3d(p_W_anchor_.x() - p_C.x(), p_W_anchor_.y() - p_C.y(), -p_C.z());
+  const Eigen::Vector3d p_W_T(p_W_anchor_.x() - p_C.x(), p_W_anchor_.y() - p_C.y(), -p_C.z());
   anchor_side_ = side;
   anchor_feature_ = feature;
 
