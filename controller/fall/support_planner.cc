@@ -164,56 +164,64 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
   const Eigen::Vector2d p_stance = X_W_stance.translation().head<2>();
   const Eigen::Vector2d p_swing = X_W_swing.translation().head<2>();
   const double yaw_stance = YawOf(X_W_stance);
-  const double tau = std::clamp(in.default_prediction.time_to_fall_s - config_.margin_s,
-                                config_.min_step_time_s, config_.max_step_time_s);
+  const double tau_max = std::clamp(in.default_prediction.time_to_fall_s - config_.margin_s,
+                                    config_.min_step_time_s, config_.max_step_time_s);
   SupportPlan best = PlanNone(in);
   best.score = -kInf;
   best.action = SupportAction::kNone;
-  // CoM at landing: on the stance sole alone during the swing.
-  FallPredictorInput p = in.predictor;
-  Eigen::Vector3d c, v;
-  if (predictor_->Propagate(stance, p, tau, c, v)) {
-    p.p_W_com = c;
-    p.v_W_com = v;
-  }
   const SupportAction action =
       swing == Side::kLeft ? SupportAction::kStepLeft : SupportAction::kStepRight;
   std::array<Eigen::Vector2d, 8> pts;
-  for (int a = 0; a < config_.zone_directions; ++a) {
-    const double ang = 2.0 * std::numbers::pi * a / config_.zone_directions;
-    const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
-    const double reach = SwingSpeedAlong_m_s(data, s, swing, d) * config_.zone_speed_fraction * tau;
-    for (int ri = 1; ri <= config_.zone_radii; ++ri) {
-      const Eigen::Vector2d target = p_swing + d * reach * ri / config_.zone_radii;
-      if ((target - p_stance).norm() > config_.max_step_m) continue;
-      for (double yaw_deg : config_.foot_yaws_deg) {
-        // Positive API yaw = toe outward for that foot (right: clockwise).
-        const double yaw_out = (swing == Side::kRight ? -1.0 : 1.0) * yaw_deg / kDegPerRad;
-        const double yaw = yaw_stance + yaw_out;
-        const auto foot = SoleFootprint_W(model_->Sole(swing), target, yaw);
-        if (Overlap(foot, stance_xy, config_.sole_clearance_m)) continue;
-        // The swing foot must stay on its own side of the stance foot.
-        const Eigen::Vector2d rel = Eigen::Rotation2Dd(-yaw_stance) * (target - p_stance);
-        if ((swing == Side::kLeft ? rel.y() : -rel.y()) < 0.0) continue;
-        for (int i = 0; i < 4; ++i) {
-          pts[i] = stance_xy[i];
-          pts[4 + i] = foot[i];
-        }
-        SupportPolygon poly;
-        (void)poly.SetConvexHull(pts);
-        FallPrediction pred = predictor_->Predict(poly, p);
-        pred.time_to_fall_s += tau;
-        const double score = Score(pred.heading_deg, pred.falls, in) -
-                             1e-3 * (target - p_swing).norm();  // prefer shorter steps on ties
-        if (score > best.score) {
-          best.action = action;
-          best.swing = swing;
-          best.p_W_step = target;
-          best.yaw_W_step_rad = yaw;
-          best.duration_s = tau;
-          best.prediction = pred;
-          best.score = score;
-          StorePolygon(poly, best);
+  for (int ti = 0; ti < config_.step_times; ++ti) {
+    // Shorter swings land sooner but reach less far (zone radius ∝ τ).
+    const double tau = config_.step_times == 1
+                           ? tau_max
+                           : config_.min_step_time_s + (tau_max - config_.min_step_time_s) * ti /
+                                                           (config_.step_times - 1);
+    // CoM at landing: on the stance sole alone during the swing.
+    FallPredictorInput p = in.predictor;
+    Eigen::Vector3d c, v;
+    if (predictor_->Propagate(stance, p, tau, c, v)) {
+      p.p_W_com = c;
+      p.v_W_com = v;
+    }
+    for (int a = 0; a < config_.zone_directions; ++a) {
+      const double ang = 2.0 * std::numbers::pi * a / config_.zone_directions;
+      const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
+      const double reach =
+          SwingSpeedAlong_m_s(data, s, swing, d) * config_.zone_speed_fraction * tau;
+      for (int ri = 1; ri <= config_.zone_radii; ++ri) {
+        const Eigen::Vector2d target = p_swing + d * reach * ri / config_.zone_radii;
+        if ((target - p_stance).norm() > config_.max_step_m) continue;
+        for (double yaw_deg : config_.foot_yaws_deg) {
+          // Positive API yaw = toe outward for that foot (right: clockwise).
+          const double yaw_out = (swing == Side::kRight ? -1.0 : 1.0) * yaw_deg / kDegPerRad;
+          const double yaw = yaw_stance + yaw_out;
+          const auto foot = SoleFootprint_W(model_->Sole(swing), target, yaw);
+          if (Overlap(foot, stance_xy, config_.sole_clearance_m)) continue;
+          // The swing foot must stay on its own side of the stance foot.
+          const Eigen::Vector2d rel = Eigen::Rotation2Dd(-yaw_stance) * (target - p_stance);
+          if ((swing == Side::kLeft ? rel.y() : -rel.y()) < 0.0) continue;
+          for (int i = 0; i < 4; ++i) {
+            pts[i] = stance_xy[i];
+            pts[4 + i] = foot[i];
+          }
+          SupportPolygon poly;
+          (void)poly.SetConvexHull(pts);
+          FallPrediction pred = predictor_->Predict(poly, p);
+          pred.time_to_fall_s += tau;
+          const double score = Score(pred.heading_deg, pred.falls, in) -
+                               1e-3 * (target - p_swing).norm();  // prefer shorter steps on ties
+          if (score > best.score) {
+            best.action = action;
+            best.swing = swing;
+            best.p_W_step = target;
+            best.yaw_W_step_rad = yaw;
+            best.duration_s = tau;
+            best.prediction = pred;
+            best.score = score;
+            StorePolygon(poly, best);
+          }
         }
       }
     }

@@ -93,10 +93,11 @@ TEST(Scenario, D_InertiaShapingAloneOrdersTheFall) {
   EXPECT_LE(h[1] + 10.0, h[2]);
 }
 
-// (e) Single support, stepping with the right foot toward +45° and +135°: the planner picks
-// different steps and the support polygon grows to a pentagon-like hull (≥ 5 vertices) after
-// landing; the headings are ordered (45° target left of the 135° one). The effect is small in
-// this model (see docs/controller.md), so only the order and the polygon change are asserted.
+// (e) Single support, stepping with the right foot toward +45° (right-forward) and +135°
+// (right-backward): the support polygon grows from the single sole to a two-foot hull with more
+// than 4 vertices after landing (the paper's rectangle → line → pentagon), and the fall follows
+// the target: within 20° of it (measured ≈ 10° off; the step zone is coarse, 16 directions ×
+// 5 yaws × 3 swing times) and the two falls ≥ 60° apart.
 TEST(Scenario, E_SteppingChangesThePolygonAndTheFall) {
   const double F = 2.5 * kSingleLeftLateralMin_N;  // trigger before the right foot lands
   double h[2];
@@ -114,8 +115,9 @@ TEST(Scenario, E_SteppingChangesThePolygonAndTheFall) {
     for (const TrackSample& s : r.com_track)
       max_vertices = std::max(max_vertices, s.support_polygon_W.size());
     EXPECT_GE(max_vertices, 5u) << targets[i];
+    EXPECT_LE(HeadingDistanceDeg(h[i], targets[i]), 20.0) << targets[i];
   }
-  EXPECT_LT(h[0], h[1]);
+  EXPECT_GE(h[1] - h[0], 60.0);
 }
 
 }  // namespace
