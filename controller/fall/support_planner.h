@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -37,7 +38,7 @@ struct SupportPlannerConfig {
   double margin_s = 0.08;         // τ = predicted time to fall − margin (landing before impact)
   double min_step_time_s = 0.12;  // shortest swing
   double max_step_time_s = 0.35;  // longest swing considered
-  int step_times = 3;  // swing durations tried in [min_step_time_s, τ]
+  int step_times = 3;             // swing durations tried in [min_step_time_s, τ]
   double zone_speed_fraction = 0.5;  // of the no-load Cartesian speed (servos under load)
   double max_step_m = 0.20;          // stance-to-swing ankle distance limit (workspace)
   int zone_radii = 4;                // grid over the zone
