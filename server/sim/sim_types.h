@@ -84,7 +84,8 @@ struct TrialResult {
   std::optional<double> fall_heading_deg;
   std::optional<double> predicted_heading_deg;
   std::optional<double> default_heading_deg;
-  std::optional<double> time_to_fall_s;  // from the trigger (or push start) to the fall end
+  std::optional<double> time_to_fall_s;  // measured: from the trigger (or push) to the fall end
+  std::optional<double> predicted_time_to_fall_s;  // the controller's prediction at the trigger
   std::optional<double> trigger_time_s;
   std::optional<double> fall_end_time_s;
   std::string support_action_used = "none";

@@ -149,8 +149,8 @@ int Simulation::Push(const PushSpec& push, SimError* error) {
   request.profile = s.options.profile;
   request.seed = s.seed;
   TrialRecorderConfig rc;
-  s.recorder.Start(*s.world, request, rc);
-  s.Emit("push_started");
+  s.recorder.Start(*s.world, request, rc);  // records "push_started" in the trial
+  if (s.sink) s.sink(TrialEvent{s.world->time_s(), "push_started", {}});
   return s.next_push_id++;
 }
 

@@ -13,6 +13,7 @@ void TrialRecorder::Start(const MujocoWorld& world, const TrialRequest& request,
   active_ = true;
   finished_ = false;
   taken_ = false;
+  predicted_time_to_fall_s_.reset();
   start_s_ = world.time_s();
   next_sample_s_ = start_s_;
   next_frame_s_ = start_s_;
@@ -65,6 +66,7 @@ void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
   }
   if (status.trigger_time_s && !result_.trigger_time_s) {
     result_.trigger_time_s = *status.trigger_time_s - start_s_;
+    predicted_time_to_fall_s_ = status.time_to_fall_s;
   }
   if (push_active) push_end_s_ = t;
   const double com_z = world.RobotCom().z();
@@ -93,6 +95,7 @@ void TrialRecorder::Finish(const MujocoWorld& world, const FallStatus& status, b
     AddEvent(t, "survived");
   }
   result_.predicted_heading_deg = status.predicted_heading_deg;
+  result_.predicted_time_to_fall_s = predicted_time_to_fall_s_;
   result_.default_heading_deg = status.default_heading_deg;
   result_.support_action_used = std::string(SupportActionName(status.action_used));
   const auto& touched = world.ObjectsTouched();

@@ -44,7 +44,7 @@ class TrialRecorder {
   bool active_ = false, finished_ = false, taken_ = true;
   double start_s_ = 0.0, next_sample_s_ = 0.0, next_frame_s_ = 0.0, push_end_s_ = 0.0;
   Eigen::Vector3d p_W_com_start_ = Eigen::Vector3d::Zero();
-  bool was_fallen_phase_ = false;
+  std::optional<double> predicted_time_to_fall_s_;  // the controller's figure at the trigger
 };
 
 }  // namespace safefall

@@ -2,6 +2,7 @@
 // fall-end detection and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -150,6 +151,13 @@ TEST(Simulation, LivePushYieldsATrialResult) {
   EXPECT_EQ(r->source, "live");
   EXPECT_TRUE(r->fell);
   EXPECT_NE(std::find(events.begin(), events.end(), "trial_done"), events.end());
+  EXPECT_EQ(std::count(events.begin(), events.end(), "push_started"), 1);
+  EXPECT_EQ(std::count_if(r->events.begin(), r->events.end(),
+                          [](const TrialEvent& e) { return e.event == "push_started"; }),
+            1);
+  ASSERT_FALSE(r->frames.empty());
+  EXPECT_EQ(r->frames.front().bodies.size(), 25u);
+  EXPECT_NEAR(r->frames.back().t_s, r->com_track.back().t_s, 1e-9);
 }
 
 }  // namespace
