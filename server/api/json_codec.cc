@@ -723,14 +723,20 @@ nlohmann::json ToJson(const TrialRequest& r) {
               {"push_delay_s", r.push_delay_s}};
 }
 
-nlohmann::json ToJson(const Snapshot& s) {
+// [{"name", "pos": [x,y,z], "quat": [w,x,y,z]}, ...] (world frame), as in the snapshot.
+static json BodiesJson(const std::vector<BodyPose>& poses) {
   json bodies = json::array();
-  for (const BodyPose& b : s.bodies) {
+  for (const BodyPose& b : poses) {
     bodies.push_back(json{{"name", b.name},
                           {"pos", Vec3(b.pos)},
                           {"quat", json::array({Round(b.quat_wxyz[0]), Round(b.quat_wxyz[1]),
                                                 Round(b.quat_wxyz[2]), Round(b.quat_wxyz[3])})}});
   }
+  return bodies;
+}
+
+nlohmann::json ToJson(const Snapshot& s) {
+  json bodies = BodiesJson(s.bodies);
   json joints = json::object();
   for (int i = 0; i < kNumJoints; ++i) joints[std::string(kJointNames[i])] = Round(s.q_rad[i]);
   json fsr = json::object();
@@ -789,6 +795,7 @@ nlohmann::json TrialSummaryToJson(const TrialResult& r) {
               {"predicted_heading_deg", OptNumber(r.predicted_heading_deg)},
               {"default_heading_deg", OptNumber(r.default_heading_deg)},
               {"time_to_fall_s", OptNumber(r.time_to_fall_s)},
+              {"predicted_time_to_fall_s", OptNumber(r.predicted_time_to_fall_s)},
               {"support_action_used", r.support_action_used},
               {"inertia_shaping", r.inertia_shaping},
               {"objects_hit", r.objects_hit},
@@ -812,6 +819,11 @@ nlohmann::json ToJson(const TrialResult& r) {
   }
   j["com_track"] = std::move(com_track);
   j["track"] = std::move(track);
+  json frames = json::array();  // body poses for replay (API extension)
+  for (const TrialFrame& f : r.frames) {
+    frames.push_back(json{{"t", Round(f.t_s)}, {"bodies", BodiesJson(f.bodies)}});
+  }
+  j["frames"] = std::move(frames);
   j["request"] = ToJson(r.request);
   return j;
 }
@@ -823,7 +835,8 @@ nlohmann::json ToJson(const Simulation::ModelInfo& m, const std::vector<ObjectSp
   for (const auto& g : m.geoms) {
     json size = json::array();
     for (double x : g.size) size.push_back(Round(x));
-    geoms.push_back(json{{"body", g.body},
+    geoms.push_back(json{{"name", g.name},
+                         {"body", g.body},
                          {"type", g.type},
                          {"size", std::move(size)},
                          {"pos", Vec3(g.pos)},
