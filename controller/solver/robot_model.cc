@@ -304,6 +304,12 @@ RobotModelLoad RobotModel::Build(mjModel* mj_raw, const RobotModelConfig& config
           Eigen::Quaterniond(root[3], root[4], root[5], root[6]).normalized().toRotationMatrix();
     }
   }
+  // Performance (docs/performance.md): the solver uses its mjModel only for mj_kinematics of the
+  // bodies (xpos/xmat/xipos/ximat/xaxis/xanchor); the geom and site frames it would also compute
+  // are never read after the sole geoms and FSR sites were extracted above, so they are dropped
+  // from mj_kinematics' loops. Body and joint results are unchanged, bit for bit.
+  mj->ngeom = 0;
+  mj->nsite = 0;
   r.mj_ = mj.release();
   return {std::move(model), ""};
 }
