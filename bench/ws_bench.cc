@@ -7,6 +7,10 @@
 // bytes buffered by the worst session.
 //
 // usage: ws_bench [--seconds 20] [--readers 32] [--stalled 8] [--rate 60] [--command-hz 20]
+// clang-format off
+#include <utility>  // first: Boost 1.74 asio/awaitable.hpp uses std::exchange without it
+// clang-format on
+
 #include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>

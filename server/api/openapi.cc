@@ -660,6 +660,11 @@ std::string_view OpenApiJson() {
      },
      "request": {
       "$ref": "#/components/schemas/TrialRequest"
+     },
+     "predicted_time_to_fall_s": {
+      "type": "number",
+      "nullable": true,
+      "description": "the controller's prediction at the trigger"
      }
     }
    },

@@ -242,10 +242,14 @@ void LiveSession::RunCommands() {
       mailbox_.pop_front();
     }
     CommandOutcome outcome;
+    const double t_before_s = sim_->time_s();
+    const bool was_paused = paused_;
+    const double old_speed = speed_;
     q.run(*sim_, outcome);
     if (outcome.ok()) {
-      // Commands may reset the sim clock (reset, rebuild) or change the pacing.
-      Rebase();
+      // Rebase only when the sim clock jumped (reset, rebuild, step) or the pacing changed:
+      // rebasing after every command would drop the lag accumulated since the last tick.
+      if (sim_->time_s() != t_before_s || paused_ != was_paused || speed_ != old_speed) Rebase();
       UpdateConfigCopy();
       Publish();  // a GET after the reply sees the command's effect
       outcome.controller = sim_->controller_config();
