@@ -1,0 +1,211 @@
+// Proof that FallController::Update never touches the heap per tick (issue 7, STYLE 9): this test
+// binary (fall_tests) replaces the global operator new/delete and interposes malloc/calloc/
+// realloc/aligned allocation (glibc __libc_* entry points, so MuJoCo's C allocations inside the
+// solver's mj_kinematics would be seen too) with counting forwarders. Counted: N ticks of a
+// standing robot (balancing: estimate + detect), and the ticks of the acting phase of a lift +
+// inertia-shaping fall (swing-leg IK + J_I shaping) on a kinematic fake tilt (no physics), and the
+// one trigger tick (prediction and planning, no avoid-objects).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "controller/fall/fall_controller.h"
+#include "controller/solver/robot_model.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void Count() {
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) {
+  Count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  Count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  Count();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  Count();
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? ENOMEM : 0;
+}
+void free(void* p) { __libc_free(p); }
+}
+
+void* operator new(std::size_t size) {
+  Count();
+  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  Count();
+  if (void* p = __libc_memalign(static_cast<std::size_t>(align), size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+
+namespace safefall {
+namespace {
+
+const std::string kNao = std::string(SAFEFALL_MODEL_DIR) + "/nao.xml";
+
+class CountingScope {
+ public:
+  CountingScope() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~CountingScope() { g_counting = false; }
+  long Count() const { return g_allocations.load(); }
+};
+
+// Standing keyframe as sensors + truth (FSRs evenly loaded).
+void StandingInputs(const RobotModel& model, SensorFrame& s, GroundTruth& t) {
+  s.q_rad = model.StandJoints_rad();
+  for (double& f : s.fsr_N) f = 6.5;
+  t.p_W_torso = model.StandTorsoPosition_W();
+  t.R_W_torso = Eigen::Quaterniond(model.StandTorsoRotation_W());
+}
+
+TEST(FallControllerNoAllocation, CounterSeesNewAndMalloc) {  // the hooks are live: can fail
+  long seen = 0;
+  {
+    CountingScope scope;
+    auto* v = new std::vector<int>(100);
+    void* (*volatile alloc)(std::size_t) = &std::malloc;
+    void* p = alloc(64);
+    seen = scope.Count();
+    std::free(p);
+    delete v;
+  }
+  EXPECT_GE(seen, 3);  // the vector object, its buffer, the malloc
+  std::string error;
+  long creating = 0;
+  {
+    CountingScope scope;
+    auto c = FallController::Create(kNao, &error);  // MuJoCo compile + mj_makeData: allocates
+    creating = scope.Count();
+    ASSERT_TRUE(c) << error;
+  }
+  EXPECT_GE(creating, 1);
+}
+
+TEST(FallControllerNoAllocation, StandingTicksDoNotAllocate) {
+  std::string error;
+  auto c = FallController::Create(kNao, &error);
+  ASSERT_TRUE(c) << error;
+  auto model = RobotModel::Load(kNao);
+  ASSERT_TRUE(model);
+  SensorFrame s;
+  GroundTruth t;
+  StandingInputs(*model.model, s, t);
+  c->Reset(s, &t, s.q_rad);
+  JointCommand cmd;
+  constexpr int kTicks = 1000;
+  long allocations = 0;
+  {
+    CountingScope scope;
+    for (int i = 1; i <= kTicks; ++i) {
+      s.time_s = 0.001 * i;
+      s.q_rad[kHeadYaw] = 1e-4 * (i % 7);  // inputs change every tick (no cached shortcut)
+      c->Update(s, &t, cmd);
+    }
+    allocations = scope.Count();
+  }
+  EXPECT_EQ(c->status().phase, FallPhase::kBalancing);
+  EXPECT_EQ(allocations, 0) << "over " << kTicks << " standing ticks";
+  // Without ground truth (IMU + anchor-foot fallback) as well.
+  long fallback = 0;
+  {
+    CountingScope scope;
+    for (int i = kTicks + 1; i <= 2 * kTicks; ++i) {
+      s.time_s = 0.001 * i;
+      c->Update(s, nullptr, cmd);
+    }
+    fallback = scope.Count();
+  }
+  EXPECT_EQ(fallback, 0) << "over " << kTicks << " ticks without ground truth";
+}
+
+TEST(FallControllerNoAllocation, ActingTicksOfLiftWithInertiaShapingDoNotAllocate) {
+  std::string error;
+  auto c = FallController::Create(kNao, &error);
+  ASSERT_TRUE(c) << error;
+  FallControllerConfig config;
+  config.support_action = SupportAction::kLiftRight;
+  config.inertia_shaping = true;
+  config.target_heading_deg = 90.0;
+  c->SetConfig(config);
+  auto model = RobotModel::Load(kNao);
+  ASSERT_TRUE(model);
+  SensorFrame s;
+  GroundTruth t;
+  StandingInputs(*model.model, s, t);
+  c->Reset(s, &t, s.q_rad);
+  JointCommand cmd;
+  // Tilt the torso (kinematic fake, no physics) forward past the lean threshold, then on.
+  long acting_allocations = 0, acting_ticks = 0, trigger_allocations = 0;
+  for (int i = 1; i < 600 && c->status().phase != FallPhase::kFallen; ++i) {
+    const double lean = 0.45 * (i / 400.0) * (i / 400.0);  // rad, past the 20° trigger
+    s.time_s = 0.001 * i;
+    t.R_W_torso = Eigen::Quaterniond(Eigen::AngleAxisd(lean, Eigen::Vector3d::UnitY()));
+    t.omega_W_torso = Eigen::Vector3d(0, 0.9 * i / 400.0 / 0.4, 0);
+    for (int f = 0; f < kNumFsrs; ++f) s.fsr_N[f] = (f % 4) < 2 ? 13.0 : 0.0;  // front FSRs
+    if (c->status().phase == FallPhase::kActing) s.q_rad = cmd.q_target_rad;   // ideal servos
+    const FallPhase before = c->status().phase;
+    CountingScope scope;
+    c->Update(s, &t, cmd);
+    const long n = scope.Count();
+    if (before == FallPhase::kBalancing && c->status().phase != FallPhase::kBalancing) {
+      trigger_allocations = n;
+    } else if (before == FallPhase::kActing || c->status().phase == FallPhase::kActing) {
+      acting_allocations += n;
+      ++acting_ticks;
+    }
+  }
+  EXPECT_GE(acting_ticks, 10) << "the lift + shaping must run for a while";
+  EXPECT_EQ(acting_allocations, 0) << "over " << acting_ticks << " acting ticks";
+  EXPECT_EQ(trigger_allocations, 0) << "the trigger tick (predict + plan)";
+  RecordProperty("trigger_tick_allocations", static_cast<int>(trigger_allocations));
+}
+
+}  // namespace
+}  // namespace safefall
