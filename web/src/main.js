@@ -252,7 +252,8 @@ function setLastFall(r) {
     ['Predicted: ', `${fmtHeading(predicted)}${err !== null ? ` (error ${err.toFixed(1)}°)` : ''}`],
     ['Default (no action): ', fmtHeading(r.default_heading_deg)],
     ['Action: ', `${r.support_action_used ?? '—'}${r.inertia_shaping ? ' + inertia shaping' : ''}`],
-    ['Time to fall: ', fmt(r.time_to_fall_s, 2, 's')],
+    ['Time to fall: ', `${fmt(r.time_to_fall_s, 2, 's')} measured` +
+      `${Number.isFinite(r.predicted_time_to_fall_s) ? `, ${fmt(r.predicted_time_to_fall_s, 2, 's')} predicted` : ''}`],
     ['Objects hit: ', hit],
   ];
   for (const [k, v] of lines) {
@@ -594,10 +595,13 @@ window.safefall = {
   get modelLoads() { return state.modelLoads; },
   get replay() {
     const r = trials.replay;
-    return r ? { id: r.trial.id, t: r.t, t0: r.t0, t1: r.t1, playing: r.playing, hasFrames: r.frames.length > 0 } : null;
+    return r ? { id: r.trial.id, t: r.t, t0: r.t0, t1: r.t1, playing: r.playing, speed: r.speed, hasFrames: r.frames.length > 0 } : null;
   },
   bodyPosition: (name) => scene.bodyPosition(name),
+  get robotGhost() { return scene.ghost; },
   screenOf: (p_W) => scene.screenOf(p_W),
+  // Not state: places the camera (world frame), for scripted screenshots.
+  lookAt: (p_W, target_W) => scene.lookAt(p_W, target_W),
   replayMarker: () => overlays.replayMarker.position.toArray(),
   pushArrowVisible: () => overlays.push_.visible && overlays.isVisible('push'),
   meshCount: () => { let n = 0; scene.robot.traverse((o) => { if (o.isMesh) n++; }); return n; },

@@ -99,6 +99,7 @@ export class Scene3D {
     this.pickPlane_ = new THREE.Plane(new THREE.Vector3(0, 1, 0), 0);  // three.js y-up floor
     this.raycaster_ = new THREE.Raycaster();
     this.ghostMaterial_ = null;
+    this.ghost = false;  // robot drawn translucent (replay without body frames)
     this.onResize_();
     new ResizeObserver(() => this.onResize_()).observe(canvas.parentElement);
   }
@@ -152,13 +153,16 @@ export class Scene3D {
   }
 
   // Builds the robot and the floor from GET /api/v1/model; replaces a previous build.
-  // Objects (model.objects) are static cylinder geoms of the world body in the server's model;
-  // they are drawn by objects.js (editable), so matching world cylinders are skipped here.
+  // Objects (model.objects) are static cylinder geoms of the world body in the server's model,
+  // named `object:<name>`; they are drawn by objects.js (editable), so those geoms are skipped
+  // here. (Models without geom names: world cylinders matching an object's x, y and radius.)
   buildFromModel(model) {
     const objects = model.objects ?? [];
-    const isObjectGeom = (g) => g.type === 'cylinder' && objects.some((o) =>
-      Math.abs((g.pos?.[0] ?? 0) - o.x_m) < 2e-3 && Math.abs((g.pos?.[1] ?? 0) - o.y_m) < 2e-3 &&
-      Math.abs((g.size?.[0] ?? 0) - o.radius_m) < 2e-3);
+    const isObjectGeom = (g) => (typeof g.name === 'string' && g.name !== ''
+      ? g.name.startsWith('object:') || objects.some((o) => o.name === g.name)
+      : g.type === 'cylinder' && objects.some((o) =>
+        Math.abs((g.pos?.[0] ?? 0) - o.x_m) < 2e-3 && Math.abs((g.pos?.[1] ?? 0) - o.y_m) < 2e-3 &&
+        Math.abs((g.size?.[0] ?? 0) - o.radius_m) < 2e-3));
     for (const g of this.bodyGroups.values()) g.removeFromParent();
     for (const m of this.worldMeshes) m.removeFromParent();
     this.bodyGroups.clear();
@@ -170,7 +174,7 @@ export class Scene3D {
     let unsupported = 0;
     for (const geom of model.geoms ?? []) {
       const isWorld = worldBodies.has(geom.body);
-      if (isWorld && (isObjectGeom(geom) || (geom.name && objects.some((o) => o.name === geom.name)))) continue;
+      if (isWorld && isObjectGeom(geom)) continue;
       const rgba = geom.rgba ?? [0.7, 0.7, 0.7, 1];
       if (rgba[3] === 0) continue;
       const geometry = geometryOfGeom(geom.type, geom.size, this.config_);
@@ -236,6 +240,7 @@ export class Scene3D {
 
   // Draws the robot translucent (replay without body frames) or solid.
   setRobotGhost(ghost) {
+    this.ghost = ghost;
     this.robot.traverse((o) => {
       if (!o.isMesh) return;
       if (ghost) {
@@ -297,6 +302,14 @@ export class Scene3D {
     const v = views[name] ?? views.iso;
     this.camera.position.copy(this.toThree_([c[0] + v[0], c[1] + v[1], v[2]]));
     this.controls.target.copy(this.toThree_([c[0], c[1], name === 'top' ? 0 : 0.3]));
+    this.lastFollowPoint_ = null;
+    this.controls.update();
+  }
+
+  // Puts the camera at p_W looking at target_W (world frame).
+  lookAt(p_W, target_W) {
+    this.camera.position.copy(this.toThree_(p_W));
+    this.controls.target.copy(this.toThree_(target_W));
     this.lastFollowPoint_ = null;
     this.controls.update();
   }

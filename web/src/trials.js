@@ -187,7 +187,7 @@ export class Trials {
         t.fell === undefined ? '—' : (t.fell ? 'fell' : 'stood'),
         fmt(t.fall_heading_deg, 1),
         fmt(t.predicted_heading_deg, 1),
-        fmt(t.time_to_fall_s, 2),
+        `${fmt(t.time_to_fall_s, 2)}${Number.isFinite(t.predicted_time_to_fall_s) ? ` / ${fmt(t.predicted_time_to_fall_s, 2)}` : ''}`,
         hit,
       ];
       tr.innerHTML = cells.map((c, i) => (i === 2 ? `<td>${c}</td>` : `<td></td>`)).join('');
@@ -221,7 +221,10 @@ export class Trials {
     this.$('replay').classList.remove('disabled');
     this.$('replay-play').textContent = 'Pause';
     const robot = frames.length ? 'robot and CoM track' : 'CoM track only (the trial has no body frames)';
-    this.$('replay-title').textContent = `Trial #${trial.id} — ${strategyKey(trial)}, fall ${fmtHeading(trial.fall_heading_deg)} — ${robot}`;
+    const ttf = Number.isFinite(trial.time_to_fall_s)
+      ? `, time to fall ${fmt(trial.time_to_fall_s, 2, 's')}${Number.isFinite(trial.predicted_time_to_fall_s) ? ` (predicted ${fmt(trial.predicted_time_to_fall_s, 2, 's')})` : ''}`
+      : '';
+    this.$('replay-title').textContent = `Trial #${trial.id} — ${strategyKey(trial)}, fall ${fmtHeading(trial.fall_heading_deg)}${ttf} — ${robot}`;
     this.renderTable_();
     this.hooks_.onReplayStart?.(this.replay);
     this.seek(t0);
