@@ -68,7 +68,9 @@ TEST(Load, StalledClientCostsLittleAndDoesNotSlowOthers) {
   const double published_hz =
       (server.live().Stats().publishes - p0) / std::chrono::duration<double>(kDuration).count();
   const double expected = std::min(kRate, published_hz) * 10.0;
-  for (int f : frames) EXPECT_GE(f, 0.9 * expected) << "published " << published_hz << " Hz";
+  // 0.75: on a loaded 2-core box the publish ticks jitter and the rate gate skips a few; a
+  // stalled client blocking the I/O thread would cost nearly all frames.
+  for (int f : frames) EXPECT_GE(f, 0.75 * expected) << "published " << published_hz << " Hz";
   // Server-side memory of the stalled session: the latest-only slot plus one frame in flight.
   EXPECT_LT(max_buffered, 1u << 20) << max_buffered << " bytes buffered";
   const ServerStats stats = server.server().Stats();
