@@ -150,7 +150,9 @@ class RobotModel {
   const Eigen::Matrix3d& StandTorsoRotation_W() const { return stand_R_W_torso_; }
 
   // Solver-internal (SolverData and the algorithms in controller/solver/ only): the compiled
-  // MuJoCo model and index maps. Nothing outside controller/solver/ may use these.
+  // MuJoCo model and index maps. Nothing outside controller/solver/ may use these. The model's
+  // geoms and sites are dropped after Load (ngeom = nsite = 0): only body and joint frames are
+  // computed from it (docs/performance.md).
   const mjModel_* Mj() const { return mj_; }
   int TorsoBody() const { return torso_body_; }
   int FootBody(Side s) const { return foot_body_[Index(s)]; }
