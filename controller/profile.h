@@ -31,7 +31,7 @@ inline Profile Profile::Ideal() { return Profile{}; }
 inline Profile Profile::NaoHardware() {
   Profile p;
   p.name = "nao_hardware";
-  p.control_period_s = 1.0 / 30.0;
+  p.control_period_s = 0.033;  // ≈ 30 Hz (paper Table I), a whole number of 1 ms physics steps
   p.command_latency_s = 0.02;  // ALMotion runs at 50 Hz (NAO_FACTS §5.2): ≈ one cycle late
   p.joint_velocities = false;
   p.ground_truth_pose = false;

@@ -39,9 +39,10 @@ bool RunTrialOn(Simulation& sim, const TrialRequest& request, TrialResult* resul
   }
   if (!sim.SetController(request.controller, error)) return false;
   if (!sim.Reset(request.pose, request.seed, error)) return false;
+  sim.SetTrialMaxTime(request.max_time_s);
   while (sim.time_s() + 1e-9 < request.push_delay_s) sim.StepControl();
   if (sim.Push(request.push, error) == 0) return false;
-  const double end_s = sim.time_s() + request.max_time_s + 1.0;
+  const double end_s = sim.time_s() + request.max_time_s + 1.0;  // the recorder ends it first
   while (!sim.TrialFinished() && sim.time_s() < end_s) sim.StepControl();
   auto taken = sim.TakeFinishedTrial();
   if (!taken) {

@@ -21,6 +21,7 @@ struct Simulation::Impl {
   JointVector q_hold_rad{};
   int steps_per_control = 1;
   int next_push_id = 1;
+  double trial_max_time_s = TrialRecorderConfig{}.max_time_s;
   TrialRecorder recorder;
   PushSpec last_push;
   std::function<void(const TrialEvent&)> sink;
@@ -149,6 +150,7 @@ int Simulation::Push(const PushSpec& push, SimError* error) {
   request.profile = s.options.profile;
   request.seed = s.seed;
   TrialRecorderConfig rc;
+  rc.max_time_s = s.trial_max_time_s;
   s.recorder.Start(*s.world, request, rc);  // records "push_started" in the trial
   if (s.sink) s.sink(TrialEvent{s.world->time_s(), "push_started", {}});
   return s.next_push_id++;
@@ -168,6 +170,9 @@ bool Simulation::StepControl() {
     if (status.phase == FallPhase::kActing) {
       s.Emit("action_started", std::string(SupportActionName(status.action_used)));
     }
+    if (status.phase == FallPhase::kFallen && s.sink) {
+      s.sink(TrialEvent{s.world->time_s(), "fallen", {}});  // the trial records its own fall end
+    }
     s.last_phase = status.phase;
   }
   for (int i = 0; i < s.steps_per_control; ++i) {
@@ -186,6 +191,8 @@ bool Simulation::StepControl() {
   }
   return true;
 }
+
+void Simulation::SetTrialMaxTime(double max_time_s) { impl_->trial_max_time_s = max_time_s; }
 
 double Simulation::time_s() const { return impl_->world->time_s(); }
 double Simulation::control_period_s() const {

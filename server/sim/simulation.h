@@ -42,6 +42,8 @@ class Simulation {
   [[nodiscard]] bool SetObjects(const std::vector<ObjectSpec>& objects, SimError* error);
   [[nodiscard]] bool SetController(const FallControllerConfig& config, SimError* error);
   [[nodiscard]] bool SetProfile(const Profile& profile, SimError* error);
+  // Bound on a trial's length after its push [s]: the trial ends then (fell = false if still up).
+  void SetTrialMaxTime(double max_time_s);
   // Starts a push now; returns its id (>0) or 0 on error.
   [[nodiscard]] int Push(const PushSpec& push, SimError* error);
 

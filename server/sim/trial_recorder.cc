@@ -74,7 +74,7 @@ void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
                       world.NonFootFloorContact() || world.NonFootObjectContact();
   if (fallen) {
     Finish(world, status, true);
-  } else if (t - push_end_s_ > config_.survive_after_push_s || t - start_s_ > config_.max_time_s) {
+  } else if (t - push_end_s_ > config_.survive_after_push_s || t - start_s_ >= config_.max_time_s) {
     Finish(world, status, false);
   }
 }

@@ -87,6 +87,14 @@ TEST(Trial, ObjectInTheFallPathIsReportedHit) {
   EXPECT_EQ(r.objects_hit[0], "vase");
 }
 
+TEST(Trial, ShortTimeBoundEndsTheTrialAsNotFallen) {
+  TrialRequest req = PushFrom(0.0);
+  req.max_time_s = 0.2;  // the fall takes ≈ 0.5 s
+  const TrialResult r = RunOrFail(req);
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(*r.fall_end_time_s, 0.2, 0.002);
+}
+
 TEST(Trial, UnknownPoseIsRejected) {
   TrialRequest req = PushFrom(0.0);
   req.pose = "handstand";
