@@ -54,6 +54,13 @@ safefall_library(safefall_session DIRS server/session
   LIBS safefall_sim)
 safefall_library(safefall_api DIRS server/api
   LIBS safefall_session Boost::boost)
+# The OpenAPI document (GET /api/v1/openapi.json) is kept once, as JSON; the build embeds it.
+file(READ "${CMAKE_SOURCE_DIR}/server/api/openapi.json" SAFEFALL_OPENAPI_JSON)
+configure_file("${CMAKE_SOURCE_DIR}/server/api/openapi.cc.in"
+  "${CMAKE_BINARY_DIR}/generated/openapi.cc" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  "${CMAKE_SOURCE_DIR}/server/api/openapi.json")
+target_sources(safefall_api PRIVATE "${CMAKE_BINARY_DIR}/generated/openapi.cc")
 
 # The CLI subcommands as a library (tested directly), and the thin executable over them.
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/server/app/*.cc")
