@@ -12,19 +12,13 @@
 #include "controller/heading.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
+#include "tests/controller/fall/fall_test_util.h"
 
 namespace safefall {
 namespace {
 
-const std::string kNao = std::string(SAFEFALL_MODEL_DIR) + "/nao.xml";
-
-// Standing keyframe as sensors + truth (FSRs evenly loaded).
-void StandingInputs(const RobotModel& model, SensorFrame& s, GroundTruth& t) {
-  s.q_rad = model.StandJoints_rad();
-  for (double& f : s.fsr_N) f = 6.5;
-  t.p_W_torso = model.StandTorsoPosition_W();
-  t.R_W_torso = Eigen::Quaterniond(model.StandTorsoRotation_W());
-}
+const std::string& kNao = testing::kNaoModelPath;
+using testing::StandingInputs;
 
 TEST(FallController, StaysBalancingWhileStandingUndisturbed) {
   std::string error;

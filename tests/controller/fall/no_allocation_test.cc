@@ -16,22 +16,16 @@
 
 #include "controller/fall/fall_controller.h"
 #include "controller/solver/robot_model.h"
+#include "tests/controller/fall/fall_test_util.h"
 #include "tests/support/counting_allocator.h"
 
 namespace safefall {
 namespace {
 
-const std::string kNao = std::string(SAFEFALL_MODEL_DIR) + "/nao.xml";
+const std::string& kNao = testing::kNaoModelPath;
+using testing::StandingInputs;
 
 using testing::CountingScope;
-
-// Standing keyframe as sensors + truth (FSRs evenly loaded).
-void StandingInputs(const RobotModel& model, SensorFrame& s, GroundTruth& t) {
-  s.q_rad = model.StandJoints_rad();
-  for (double& f : s.fsr_N) f = 6.5;
-  t.p_W_torso = model.StandTorsoPosition_W();
-  t.R_W_torso = Eigen::Quaterniond(model.StandTorsoRotation_W());
-}
 
 TEST(FallControllerNoAllocation, CounterSeesNewAndMalloc) {  // the hooks are live: can fail
   long seen = 0;
