@@ -20,6 +20,8 @@ struct Profile {
   double fsr_noise_N = 0.0;
   double torque_scale = 1.0;  // fraction of stall torque available (stall under load)
 
+  bool operator==(const Profile&) const = default;
+
   static Profile Ideal();
   static Profile NaoHardware();
   // Returns false for an unknown name.

@@ -2,39 +2,14 @@
 #include "server/sim/simulation.h"
 
 namespace safefall {
-namespace {
-
-bool SameObjects(const std::vector<ObjectSpec>& a, const std::vector<ObjectSpec>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].name != b[i].name || a[i].x_m != b[i].x_m || a[i].y_m != b[i].y_m ||
-        a[i].radius_m != b[i].radius_m || a[i].height_m != b[i].height_m ||
-        a[i].weight != b[i].weight) {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
 
 bool RunTrialOn(Simulation& sim, const TrialRequest& request, TrialResult* result,
                 SimError* error) {
   // Rebuilding the world is needed only when the profile or the objects change.
-  if (sim.profile().name != request.profile.name ||
-      sim.profile().control_period_s != request.profile.control_period_s ||
-      sim.profile().command_latency_s != request.profile.command_latency_s ||
-      sim.profile().joint_angle_noise_rad != request.profile.joint_angle_noise_rad ||
-      sim.profile().imu_angle_noise_rad != request.profile.imu_angle_noise_rad ||
-      sim.profile().fsr_noise_N != request.profile.fsr_noise_N ||
-      sim.profile().yaw_drift_rad_s != request.profile.yaw_drift_rad_s ||
-      sim.profile().joint_velocities != request.profile.joint_velocities ||
-      sim.profile().ground_truth_pose != request.profile.ground_truth_pose ||
-      sim.profile().has_yaw != request.profile.has_yaw ||
-      sim.profile().torque_scale != request.profile.torque_scale) {
+  if (sim.profile() != request.profile) {
     if (!sim.SetProfile(request.profile, error)) return false;
   }
-  if (!SameObjects(sim.objects(), request.objects) && !sim.SetObjects(request.objects, error)) {
+  if (sim.objects() != request.objects && !sim.SetObjects(request.objects, error)) {
     return false;
   }
   if (!sim.SetController(request.controller, error)) return false;

@@ -35,6 +35,7 @@ struct ObjectSpec {
   double radius_m = 0.05;
   double height_m = 0.3;
   double weight = 1.0;  // importance for the auto planner (person > vase > wall)
+  bool operator==(const ObjectSpec&) const = default;
 };
 
 struct TrialRequest {
