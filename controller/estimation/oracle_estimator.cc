@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "controller/solver/inertia.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/support.h"
 
@@ -66,7 +65,7 @@ void OracleEstimator::UpdateFromImu(const SensorFrame& sensors, BalanceInput& in
                                  Eigen::AngleAxisd(sensors.pitch_rad, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(sensors.roll_rad, Eigen::Vector3d::UnitX()))
                                     .toRotationMatrix();
-  UpdateKinematics(*model_, data_, sensors.q_rad);
+  UpdateKinematics(*model_, data_, sensors.q_rad, KinematicsDetail::kFramesAndCom);
   // Anchor foot: the one with more FSR force, with hysteresis (a switch needs
   // anchor_switch_ratio × the current foot's force) so equal loading does not flip it each tick.
   double force[2] = {0.0, 0.0};
@@ -164,7 +163,6 @@ void OracleEstimator::Finish(const SensorFrame& sensors, const BalanceInput& in,
   out.lean_rad = lean;
   last_lean_rad_ = lean;
   out.total_mass_kg = data_.mass_kg;
-  out.I_W_com = RotateInertia(in.base.R_W_torso, CentroidalInertia_T(data_));
   for (Side s : {Side::kLeft, Side::kRight}) {
     out.X_W_foot[Index(s)] = FootPose_W(data_, s, in.base);
     out.sole_corners_W[Index(s)] = SoleCorners_W(*model_, data_, s, in.base);

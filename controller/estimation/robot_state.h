@@ -38,8 +38,6 @@ struct RobotState {
   double omega_1_s = 0.0;          // LIPM ω = √(g / z_com) used for the capture point [1/s]
   double lean_rate_rad_s = 0.0;    // d(lean)/dt
   double total_mass_kg = 0.0;
-  // Centroidal CRB inertia about the CoM in world axes [kg·m²] (Eq. 9's I, rotated to W).
-  Eigen::Matrix3d I_W_com = Eigen::Matrix3d::Zero();
   // Ankle frames of the feet in the world, by Side (left, right).
   std::array<Eigen::Isometry3d, 2> X_W_foot{Eigen::Isometry3d::Identity(),
                                             Eigen::Isometry3d::Identity()};

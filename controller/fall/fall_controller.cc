@@ -14,6 +14,7 @@
 
 #include "controller/estimation/oracle_estimator.h"
 #include "controller/heading.h"
+#include "controller/solver/inertia.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
 #include "controller/solver/solver_data.h"
@@ -62,11 +63,15 @@ struct FallController::Impl {
     return p;
   }
 
-  FallPredictorInput PredictorInput() const {
+  // The predictor's input from the current state. The centroidal inertia is computed here (full
+  // kinematics on the controller's own SolverData), not by the estimator every tick: only the
+  // rare ticks that predict need it (docs/performance.md).
+  FallPredictorInput PredictorInput() {
     FallPredictorInput in;
     in.p_W_com = state.p_W_com;
     in.v_W_com = state.v_W_com;
-    in.I_W_com = state.I_W_com;
+    UpdateKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);
+    in.I_W_com = RotateInertia(state.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
     in.mass_kg = state.total_mass_kg;
     in.p_W_origin = p_W_com_rest.head<2>();
     in.fallen_com_height_m = params.fallen_com_height_fraction * p_W_com_rest.z();
@@ -223,9 +228,10 @@ void FallController::Update(const SensorFrame& sensors, const GroundTruth* truth
         // polygon of every sole within catch_height_m of the floor.
         const SupportPolygon polygon = s.CurrentPolygon();
         const SupportPolygon catching = s.CatchPolygon();
-        confirmed = s.detector.ConfirmTipping(s.state, polygon,
-                                              s.predictor.Predict(polygon, s.PredictorInput())) &&
-                    s.predictor.Predict(catching, s.PredictorInput()).falls;
+        const FallPredictorInput input = s.PredictorInput();
+        confirmed =
+            s.detector.ConfirmTipping(s.state, polygon, s.predictor.Predict(polygon, input)) &&
+            s.predictor.Predict(catching, input).falls;
       }
       if (confirmed) {
         s.last_trigger = trigger;

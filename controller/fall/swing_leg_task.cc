@@ -26,7 +26,7 @@ void SwingLegTask::Start(const SupportPlan& plan, const RobotState& state,
   stance_ = OtherSide(plan.swing);
   t0_s_ = t_s;
   X_W_swing0_ = state.X_W_foot[Index(plan.swing)];
-  UpdateKinematics(*model_, data, q_cmd_rad);
+  UpdateKinematics(*model_, data, q_cmd_rad, KinematicsDetail::kFramesAndCom);
   X_S_torso_ = TorsoInFoot(data, stance_);
   if (step_) {
     duration_s_ = std::max(plan.duration_s, 1e-3);

@@ -4,7 +4,8 @@
 //
 // Reads:   RobotModel; BalanceInput (q, base pose, optional base twist + joint rates, optional
 //          FSR forces, optional contact points).
-// Writes:  SolverData (UpdateKinematics at input.q_rad) and the BalanceState. No allocation.
+// Writes:  SolverData (UpdateKinematics at input.q_rad, frames and CoM only: no inertias) and
+//          the BalanceState. No allocation.
 // Params:  BalanceConfig.
 #pragma once
 

@@ -1,5 +1,7 @@
 #include "controller/solver/inertia.h"
 
+#include <limits>
+
 namespace safefall {
 namespace {
 
@@ -39,6 +41,9 @@ Eigen::Matrix3d RotateInertia(const Eigen::Matrix3d& R_B_A, const Eigen::Matrix3
 }
 
 InertiaJacobian ComputeInertiaJacobian(const RobotModel& model, const SolverData& data, Root root) {
+  if (!data.inertia_valid) {
+    return InertiaJacobian::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   InertiaJacobian J = InertiaJacobian::Zero();
   const double M = data.mass_kg;
   const Eigen::Vector3d h = M * data.p_T_com;  // whole-body first moment about the torso origin

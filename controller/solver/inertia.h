@@ -25,7 +25,8 @@ using InertiaJacobian = Eigen::Matrix<double, 6, kNumCoords>;  // Eq. 9 (6 × 23
 StrungOutInertia StringOut(const Eigen::Matrix3d& I);
 Eigen::Matrix3d UnstringInertia(const StrungOutInertia& v);
 
-// I_G about the CoM, torso frame [kg·m²] (= SolverData::I_T_com).
+// I_G about the CoM, torso frame [kg·m²] (= SolverData::I_T_com; NaN unless UpdateKinematics ran
+// with KinematicsDetail::kFull).
 const Eigen::Matrix3d& CentroidalInertia_T(const SolverData& data);
 // Parallel-axis theorem: I_P = I_G + M(|c − P|²E − (c − P)(c − P)ᵀ), same frame for all inputs.
 Eigen::Matrix3d InertiaAboutPoint(const Eigen::Matrix3d& I_G, double mass_kg,
@@ -36,6 +37,7 @@ Eigen::Matrix3d RotateInertia(const Eigen::Matrix3d& R_B_A, const Eigen::Matrix3
 // Eq. 9: δÎ_G = J_I δθ, analytically (FALL_CONTROL §4.2 closed-form column per hinge), with
 // `root` held fixed in space, expressed in the current torso axes. Columns: all 23 coordinates
 // (legs first, then arms, head); the shared column is the sum of both HipYawPitch hinges'.
+// Needs UpdateKinematics with KinematicsDetail::kFull (NaN otherwise).
 InertiaJacobian ComputeInertiaJacobian(const RobotModel& model, const SolverData& data, Root root);
 // Columns rotated to another frame: each column's 3×3 δI → R δI Rᵀ.
 InertiaJacobian RotateInertiaJacobian(const Eigen::Matrix3d& R_B_A, const InertiaJacobian& J_A);

@@ -152,7 +152,7 @@ InverseKinematicsResult SolveInverseKinematics(const RobotModel& model, SolverDa
   InverseKinematicsResult result;
   ClampToLimits(model, q_rad);
   for (int it = 0;; ++it) {
-    UpdateKinematics(model, data, q_rad);
+    UpdateKinematics(model, data, q_rad, KinematicsDetail::kFramesAndCom);
     const TaskErrors e = Errors(data, target);
     result.iterations = it;
     result.position_error_m = e.step.head<3>().norm();

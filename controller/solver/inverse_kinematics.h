@@ -79,7 +79,8 @@ LegVector InverseKinematicsStep(const RobotModel& model, const SolverData& data,
 
 // Iterates UpdateKinematics + InverseKinematicsStep until converged or max_iterations. q_rad is
 // the start on entry (first clamped to the joint ranges, coupling applied) and the result on exit
-// (within the joint ranges either way). Only the leg joints change.
+// (within the joint ranges either way). Only the leg joints change. The kinematics it leaves in
+// `data` are frames and CoM only (KinematicsDetail::kFramesAndCom: no inertias).
 [[nodiscard]] InverseKinematicsResult SolveInverseKinematics(const RobotModel& model,
                                                              SolverData& data,
                                                              const InverseKinematicsTarget& target,

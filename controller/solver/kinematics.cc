@@ -1,11 +1,10 @@
 #include "controller/solver/kinematics.h"
 
-#include <mujoco/mujoco.h>
+#include <cmath>
+#include <limits>
 
 namespace safefall {
 namespace {
-
-using Matrix3Row = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
 // |p|²E − p pᵀ
 Eigen::Matrix3d PointInertia(const Eigen::Vector3d& p) {
@@ -26,59 +25,79 @@ Eigen::Isometry3d BasePose::X_W_T() const {
   return X;
 }
 
-void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad) {
-  const mjModel* m = model.Mj();
-  mjData* d = data.Mj();
-  for (int j = 0; j < kNumJoints; ++j)
-    d->qpos[model.JointQposAdr(static_cast<JointId>(j))] = q_rad[j];
-  mj_kinematics(m, d);
+void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad,
+                      KinematicsDetail detail) {
   data.q_rad = q_rad;
+  const std::vector<KinematicBody>& tree = model.KinematicTree();
+  const std::size_t n = tree.size();
 
-  // Everything relative to the torso frame (the identity when the torso has a free root).
-  const int torso = model.TorsoBody();
-  const Eigen::Matrix3d R_W_T = Eigen::Map<const Matrix3Row>(d->xmat + 9 * torso);
-  const Eigen::Vector3d p_W_T = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * torso);
-  const Eigen::Matrix3d R_T_W = R_W_T.transpose();
-
-  for (int j = 0; j < kNumJoints; ++j) {
-    const int id = model.JointMjId(static_cast<JointId>(j));
-    data.axis_T[j] = R_T_W * Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * id);
-    data.anchor_T[j] = R_T_W * (Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * id) - p_W_T);
+  // Body frames, parents first. A hinge turns its body about the axis through the anchor, and
+  // neither the axis nor the anchor moves with it: a_T = R_T_P a_P, o_T = p_T_P + R_T_P o_P,
+  // R = R_T_P R_P_B Rot(a, q − q_ref) (Rodrigues, KinematicBody), p = o_T − R o_B. The torso
+  // (tree[0]) is the frame T itself.
+  data.R_T_body[0].setIdentity();
+  data.p_T_body[0].setZero();
+  for (std::size_t i = 1; i < n; ++i) {
+    const KinematicBody& k = tree[i];
+    const auto parent = static_cast<std::size_t>(k.parent);
+    const Eigen::Matrix3d& R_T_P = data.R_T_body[parent];
+    const Eigen::Vector3d& p_T_P = data.p_T_body[parent];
+    Eigen::Matrix3d& R = data.R_T_body[i];
+    Eigen::Vector3d& p = data.p_T_body[i];
+    if (k.joint < 0) {
+      R.noalias() = R_T_P * k.R_P_B;
+      p = p_T_P + R_T_P * k.p_P_B;
+      continue;
+    }
+    const auto j = static_cast<std::size_t>(k.joint);
+    const double angle = q_rad[j] - k.q_ref_rad;
+    const double c = std::cos(angle), s = std::sin(angle);
+    const Eigen::Matrix3d R_P = c * k.R_P_B + s * k.R_P_B_cross + (1.0 - c) * k.R_P_B_outer;
+    R.noalias() = R_T_P * R_P;
+    data.axis_T[j].noalias() = R_T_P * k.axis_P;
+    data.anchor_T[j] = p_T_P + R_T_P * k.anchor_P;
+    p = data.anchor_T[j] - R * k.anchor_B;
   }
   for (Side s : {Side::kLeft, Side::kRight}) {
-    const int b = model.FootBody(s);
     Eigen::Isometry3d& X = data.X_T_foot[Index(s)];
+    const auto i = static_cast<std::size_t>(model.FootTreeIndex(s));
     X.setIdentity();
-    X.linear() = R_T_W * Eigen::Map<const Matrix3Row>(d->xmat + 9 * b);
-    X.translation() = R_T_W * (Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * b) - p_W_T);
+    X.linear() = data.R_T_body[i];
+    X.translation() = data.p_T_body[i];
   }
 
-  // Subtree mass, first moment and second moment about the torso origin (children have larger
-  // ids than their parents in MuJoCo, so one backward pass accumulates them).
-  for (int b = m->nbody - 1; b >= torso; --b) {
-    const auto ub = static_cast<std::size_t>(b);
-    if (m->body_rootid[b] != torso) continue;
-    const double mass = m->body_mass[b];
-    const Eigen::Vector3d p = R_T_W * (Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - p_W_T);
-    const Eigen::Matrix3d R = R_T_W * Eigen::Map<const Matrix3Row>(d->ximat + 9 * b);
-    const Eigen::Vector3d inertia_diag = Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b);
-    data.subtree_mass_kg[ub] = mass;
-    data.subtree_moment_T[ub] = mass * p;
-    data.subtree_inertia_T[ub] =
-        R * inertia_diag.asDiagonal() * R.transpose() + mass * PointInertia(p);
+  // Subtree mass, first moment and (kFull) second moment about the torso origin: each body's own
+  // terms, then one backward pass (children follow their parents in the tree) accumulates them.
+  const bool inertia = detail == KinematicsDetail::kFull;
+  for (std::size_t i = n; i-- > 0;) {
+    const KinematicBody& k = tree[i];
+    const auto b = static_cast<std::size_t>(k.mj_body);
+    const Eigen::Matrix3d& R = data.R_T_body[i];
+    const Eigen::Vector3d p = data.p_T_body[i] + R * k.p_B_com;
+    data.subtree_mass_kg[b] = k.mass_kg;
+    data.subtree_moment_T[b] = k.mass_kg * p;
+    if (inertia) {
+      const Eigen::Matrix3d RI = R * k.I_B_com;
+      data.subtree_inertia_T[b].noalias() = RI * R.transpose();
+      data.subtree_inertia_T[b] += k.mass_kg * PointInertia(p);
+    }
   }
-  for (int b = m->nbody - 1; b > torso; --b) {
-    if (m->body_rootid[b] != torso) continue;
-    const auto ub = static_cast<std::size_t>(b);
-    const auto up = static_cast<std::size_t>(m->body_parentid[b]);
-    data.subtree_mass_kg[up] += data.subtree_mass_kg[ub];
-    data.subtree_moment_T[up] += data.subtree_moment_T[ub];
-    data.subtree_inertia_T[up] += data.subtree_inertia_T[ub];
+  for (std::size_t i = n; i-- > 1;) {
+    const auto b = static_cast<std::size_t>(tree[i].mj_body);
+    const auto up =
+        static_cast<std::size_t>(tree[static_cast<std::size_t>(tree[i].parent)].mj_body);
+    data.subtree_mass_kg[up] += data.subtree_mass_kg[b];
+    data.subtree_moment_T[up] += data.subtree_moment_T[b];
+    if (inertia) data.subtree_inertia_T[up] += data.subtree_inertia_T[b];
   }
-  const auto ut = static_cast<std::size_t>(torso);
+  const auto ut = static_cast<std::size_t>(model.TorsoBody());
   data.mass_kg = data.subtree_mass_kg[ut];
   data.p_T_com = data.subtree_moment_T[ut] / data.mass_kg;
-  data.I_T_com = data.subtree_inertia_T[ut] - data.mass_kg * PointInertia(data.p_T_com);
+  data.inertia_valid = inertia;
+  data.I_T_com =
+      inertia
+          ? Eigen::Matrix3d(data.subtree_inertia_T[ut] - data.mass_kg * PointInertia(data.p_T_com))
+          : Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
   data.valid = true;
 }
 

@@ -39,10 +39,18 @@ using LegJacobian = Eigen::Matrix<double, 6, 6>;                     // Eq. 1–
 using FootToFootJacobian = Eigen::Matrix<double, 6, kNumLegCoords>;  // Eq. 4, (6 x 11)
 using ComJacobian = Eigen::Matrix<double, 3, kNumCoords>;            // (3 x 23)
 
-// Forward kinematics at q (torso at the origin of the private mjData): hinge axes/anchors, foot
-// frames, per-body subtree mass, first and second moments, total CoM and centroidal inertia.
-// No allocation. Call once per tick before the functions below.
-void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad);
+// How much UpdateKinematics computes. kFramesAndCom: body frames, hinge axes/anchors, foot
+// frames, subtree masses and first moments (everything but the inertias), which is all that
+// estimation needs every tick. kFull adds the subtree second moments and the centroidal inertia
+// (CentroidalInertia_T, ComputeInertiaJacobian); without them those return NaN.
+enum class KinematicsDetail : int { kFramesAndCom, kFull };
+
+// Forward kinematics at q with the torso at the origin (RobotModel::KinematicTree): hinge
+// axes/anchors, foot frames, per-body subtree mass and first moment, total CoM and — with kFull —
+// second moments and centroidal inertia. No allocation. Call once per tick before the functions
+// below.
+void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad,
+                      KinematicsDetail detail = KinematicsDetail::kFull);
 
 // Pose of a foot's ankle frame in the torso frame (X_T_A) / in the world (X_W_A).
 const Eigen::Isometry3d& FootPose_T(const SolverData& data, Side side);

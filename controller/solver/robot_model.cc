@@ -44,9 +44,7 @@ struct DataDeleter {
 
 JointVector NaoV5NoLoadSpeeds_rad_s() { return kJointMaxSpeed_rad_s; }
 
-RobotModel::~RobotModel() {
-  if (mj_ != nullptr) mj_deleteModel(mj_);
-}
+RobotModel::~RobotModel() = default;
 
 RobotModelLoad RobotModel::Load(const std::string& mjcf_path, const RobotModelConfig& config) {
   char error[1024] = "";
@@ -304,13 +302,60 @@ RobotModelLoad RobotModel::Build(mjModel* mj_raw, const RobotModelConfig& config
           Eigen::Quaterniond(root[3], root[4], root[5], root[6]).normalized().toRotationMatrix();
     }
   }
-  // Performance (docs/performance.md): the solver uses its mjModel only for mj_kinematics of the
-  // bodies (xpos/xmat/xipos/ximat/xaxis/xanchor); the geom and site frames it would also compute
-  // are never read after the sole geoms and FSR sites were extracted above, so they are dropped
-  // from mj_kinematics' loops. Body and joint results are unchanged, bit for bit.
-  mj->ngeom = 0;
-  mj->nsite = 0;
-  r.mj_ = mj.release();
+  // ---- the kinematic tree below the torso (kinematics.cc computes FK from it) ---------------
+  r.num_mj_bodies_ = m->nbody;
+  std::vector<int> tree_index(static_cast<std::size_t>(m->nbody), -1);
+  for (int b = r.torso_body_; b < m->nbody; ++b) {
+    if (!IsDescendant(m, b, r.torso_body_)) continue;
+    KinematicBody k;
+    k.mj_body = b;
+    if (b != r.torso_body_) {
+      k.parent = tree_index[static_cast<std::size_t>(m->body_parentid[b])];
+      if (k.parent < 0) return fail("body order: a body below the torso precedes its parent");
+      k.p_P_B = Eigen::Map<const Eigen::Vector3d>(m->body_pos + 3 * b);
+      const mjtNum* q = m->body_quat + 4 * b;
+      k.R_P_B = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+      const char* name = mj_id2name(m, mjOBJ_BODY, b);
+      const std::string body_name = name != nullptr ? name : "#" + std::to_string(b);
+      if (m->body_jntnum[b] > 1) {
+        return fail("body '" + body_name + "' has more than one joint (one hinge per body)");
+      }
+      if (m->body_jntnum[b] == 1) {
+        const int jnt = m->body_jntadr[b];
+        if (m->jnt_type[jnt] != mjJNT_HINGE) {
+          return fail("body '" + body_name + "' below the torso has a non-hinge joint");
+        }
+        int joint = -1;
+        for (int j = 0; j < kNumJoints; ++j) {
+          if (r.mj_joint_[j] == jnt) joint = j;
+        }
+        if (joint < 0) return fail("body '" + body_name + "' has a hinge that is not a NAO joint");
+        k.joint = joint;
+        k.axis_B = Eigen::Map<const Eigen::Vector3d>(m->jnt_axis + 3 * jnt).normalized();
+        k.anchor_B = Eigen::Map<const Eigen::Vector3d>(m->jnt_pos + 3 * jnt);
+        k.q_ref_rad = m->qpos0[m->jnt_qposadr[jnt]];
+      }
+      const Eigen::Vector3d& a = k.axis_B;
+      Eigen::Matrix3d a_cross;
+      a_cross << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+      k.axis_P = k.R_P_B * a;
+      k.anchor_P = k.p_P_B + k.R_P_B * k.anchor_B;
+      k.R_P_B_cross = k.R_P_B * a_cross;
+      k.R_P_B_outer = k.axis_P * a.transpose();
+    }
+    k.mass_kg = m->body_mass[b];
+    k.p_B_com = Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * b);
+    const mjtNum* iq = m->body_iquat + 4 * b;
+    const Eigen::Matrix3d R_B_I =
+        Eigen::Quaterniond(iq[0], iq[1], iq[2], iq[3]).normalized().toRotationMatrix();
+    k.I_B_com = R_B_I * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
+                R_B_I.transpose();
+    tree_index[static_cast<std::size_t>(b)] = static_cast<int>(r.tree_.size());
+    r.tree_.push_back(k);
+  }
+  for (Side s : {Side::kLeft, Side::kRight}) {
+    r.foot_tree_index_[Index(s)] = tree_index[static_cast<std::size_t>(r.foot_body_[Index(s)])];
+  }
   return {std::move(model), ""};
 }
 

@@ -28,6 +28,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "controller/robot_interface.h"
 
@@ -73,6 +74,31 @@ struct SoleRectangle {
   // Bottom-face corners, counter-clockwise seen from above: front-left, rear-left, rear-right,
   // front-right. [m], ankle frame.
   std::array<Eigen::Vector3d, 4> corners_A{};
+};
+
+// One body of the kinematic tree rooted at the torso, extracted from the MJCF at Load (MuJoCo's
+// body order: parents before children). Everything UpdateKinematics needs to place the body for
+// given hinge angles: its frame B relative to the parent frame P at the hinge's reference angle,
+// its hinge (axis and anchor in B), and its mass properties (inertial frame I in B).
+struct KinematicBody {
+  int mj_body = -1;  // MuJoCo body id (SolverData's per-body arrays are indexed by it)
+  int parent = -1;   // index of the parent in RobotModel::KinematicTree(); -1 for the torso
+  Eigen::Matrix3d R_P_B = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_P_B = Eigen::Vector3d::Zero();
+  int joint = -1;  // JointId of the body's hinge; -1 = welded to the parent
+  Eigen::Vector3d axis_B = Eigen::Vector3d::UnitZ();   // unit hinge axis
+  Eigen::Vector3d anchor_B = Eigen::Vector3d::Zero();  // a point on the axis [m]
+  double q_ref_rad = 0.0;                              // hinge angle at which B = (R_P_B, p_P_B)
+  double mass_kg = 0.0;
+  Eigen::Vector3d p_B_com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_B_com = Eigen::Matrix3d::Zero();  // rotational inertia about the CoM, B axes
+
+  // Constants of the hinge rotation, derived from the above at Load (Rodrigues' formula):
+  // R_P_B Rot(a, θ) = cos θ · R_P_B + sin θ · R_P_B [a]× + (1 − cos θ) · (R_P_B a) aᵀ.
+  Eigen::Matrix3d R_P_B_cross = Eigen::Matrix3d::Zero();  // R_P_B [a]×
+  Eigen::Matrix3d R_P_B_outer = Eigen::Matrix3d::Zero();  // (R_P_B a) aᵀ
+  Eigen::Vector3d axis_P = Eigen::Vector3d::UnitZ();      // R_P_B a (the axis does not turn)
+  Eigen::Vector3d anchor_P = Eigen::Vector3d::Zero();     // p_P_B + R_P_B o_B (nor the anchor)
 };
 
 // NAO V5 no-load joint speeds [rad/s]: the table of controller/joint_speed_limits.h
@@ -149,11 +175,13 @@ class RobotModel {
   const Eigen::Vector3d& StandTorsoPosition_W() const { return stand_p_W_torso_; }
   const Eigen::Matrix3d& StandTorsoRotation_W() const { return stand_R_W_torso_; }
 
-  // Solver-internal (SolverData and the algorithms in controller/solver/ only): the compiled
-  // MuJoCo model and index maps. Nothing outside controller/solver/ may use these. The model's
-  // geoms and sites are dropped after Load (ngeom = nsite = 0): only body and joint frames are
-  // computed from it (docs/performance.md).
-  const mjModel_* Mj() const { return mj_; }
+  // Solver-internal (SolverData and the algorithms in controller/solver/ only): the kinematic
+  // tree and MuJoCo index maps. Nothing outside controller/solver/ may use these. The compiled
+  // MuJoCo model itself is not kept: the solver computes its own forward kinematics from the
+  // tree (kinematics.cc, docs/performance.md).
+  const std::vector<KinematicBody>& KinematicTree() const { return tree_; }
+  int NumMjBodies() const { return num_mj_bodies_; }  // size of SolverData's per-body arrays
+  int FootTreeIndex(Side s) const { return foot_tree_index_[Index(s)]; }
   int TorsoBody() const { return torso_body_; }
   int FootBody(Side s) const { return foot_body_[Index(s)]; }
   int JointQposAdr(JointId j) const { return qpos_adr_[j]; }
@@ -169,7 +197,9 @@ class RobotModel {
   static RobotModelLoad Build(mjModel_* mj, const RobotModelConfig& config);
 
   RobotModelConfig config_;
-  mjModel_* mj_ = nullptr;
+  std::vector<KinematicBody> tree_;
+  int num_mj_bodies_ = 0;
+  std::array<int, 2> foot_tree_index_{-1, -1};
   std::array<JointId, kNumCoords> coord_joint_{};
   std::array<int, kNumJoints> joint_coord_{};
   std::array<std::array<JointId, 6>, 2> leg_joints_{};

@@ -3,11 +3,10 @@
 // algorithm takes (const RobotModel&, SolverData&, inputs).
 //
 // Reads:   nothing by itself. Written by UpdateKinematics (kinematics.h), read by every other
-//          solver function. Holds its OWN mjData, used only as a kinematics library
-//          (mj_kinematics); it never steps physics and never sees the world's data (DESIGN §2).
+//          solver function. It never sees the world's physics data (DESIGN §2).
 //
-// All fields are in the torso frame T (the torso is placed at the origin with identity
-// orientation in the private mjData); world quantities are obtained by the rigid transform of a
+// All fields are in the torso frame T (the kinematics are computed with the torso at the origin
+// with identity orientation); world quantities are obtained by the rigid transform of a
 // BasePose (kinematics.h). Fields are valid after UpdateKinematics until the next call.
 #pragma once
 
@@ -19,20 +18,22 @@
 #include "controller/robot_interface.h"
 #include "controller/solver/robot_model.h"
 
-struct mjData_;
-
 namespace safefall {
 
 class SolverData {
  public:
   explicit SolverData(const RobotModel& model);
-  ~SolverData();
+  ~SolverData() = default;
   SolverData(const SolverData&) = delete;
   SolverData& operator=(const SolverData&) = delete;
 
   // ---- written by UpdateKinematics -------------------------------------------------------------
   bool valid = false;   // UpdateKinematics has run
   JointVector q_rad{};  // the configuration the fields below belong to
+
+  // Per body of RobotModel::KinematicTree() (same index): body frame in T.
+  std::vector<Eigen::Matrix3d> R_T_body;
+  std::vector<Eigen::Vector3d> p_T_body;
 
   // Per hinge (indexed by JointId): unit axis and a point on it, torso frame.
   std::array<Eigen::Vector3d, kNumJoints> axis_T{};
@@ -43,7 +44,10 @@ class SolverData {
                                             Eigen::Isometry3d::Identity()};
 
   // Whole body: total mass [kg], CoM in T [m], centroidal CRB inertia about the CoM in T
-  // [kg·m²] (Eq. 9's I, FALL_CONTROL §4.2).
+  // [kg·m²] (Eq. 9's I, FALL_CONTROL §4.2). The inertias (I_T_com, subtree_inertia_T) are
+  // computed only by UpdateKinematics(…, KinematicsDetail::kFull): inertia_valid says so, and
+  // I_T_com is NaN otherwise.
+  bool inertia_valid = false;
   double mass_kg = 0.0;
   Eigen::Vector3d p_T_com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d I_T_com = Eigen::Matrix3d::Zero();
@@ -55,13 +59,6 @@ class SolverData {
   std::vector<double> subtree_mass_kg;
   std::vector<Eigen::Vector3d> subtree_moment_T;
   std::vector<Eigen::Matrix3d> subtree_inertia_T;
-
-  // Solver-internal MuJoCo data (kinematics only).
-  mjData_* Mj() { return mj_; }
-  const mjData_* Mj() const { return mj_; }
-
- private:
-  mjData_* mj_ = nullptr;
 };
 
 }  // namespace safefall

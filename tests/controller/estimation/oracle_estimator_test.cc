@@ -33,7 +33,6 @@ TEST(OracleEstimator, StandingFromTruthAndFromImuAgree) {
   // A static robot: capture point = CoM projection.
   EXPECT_NEAR((a.p_W_capture_point - a.p_W_com.head<2>()).norm(), 0.0, 1e-9);
   EXPECT_GT(a.total_mass_kg, 4.0);
-  EXPECT_GT(a.I_W_com.trace(), 0.0);
 }
 
 }  // namespace

@@ -113,6 +113,30 @@ TEST(InertiaTest, AboutPivotMatchesDirectSum) {
   EXPECT_LE((I_P - sum).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// KinematicsDetail::kFramesAndCom skips the inertias (the estimator's per-tick pass): frames and
+// CoM are the same as with kFull, and the inertia readers say "not computed" with NaN instead of
+// returning the previous configuration's values.
+TEST(InertiaTest, FramesOnlyKinematicsLeaveNoStaleInertia) {
+  auto model = LoadOrFail(RobotModel::Load(testing::NaoModelPath()));
+  ASSERT_TRUE(model);
+  SolverData full(*model), frames(*model);
+  std::mt19937 rng(21);
+  const JointVector q = RandomJoints(*model, rng);
+  UpdateKinematics(*model, full, q, KinematicsDetail::kFull);
+  UpdateKinematics(*model, frames, RandomJoints(*model, rng), KinematicsDetail::kFull);
+  UpdateKinematics(*model, frames, q, KinematicsDetail::kFramesAndCom);
+  EXPECT_TRUE(full.inertia_valid);
+  EXPECT_FALSE(frames.inertia_valid);
+  EXPECT_EQ(frames.p_T_com, full.p_T_com);
+  for (Side s : {Side::kLeft, Side::kRight}) {
+    EXPECT_TRUE(FootPose_T(frames, s).isApprox(FootPose_T(full, s), 0.0));
+  }
+  EXPECT_TRUE(CentroidalInertia_T(full).allFinite());
+  EXPECT_TRUE(CentroidalInertia_T(frames).array().isNaN().all());
+  EXPECT_TRUE(ComputeInertiaJacobian(*model, full, Root::kLeftFoot).allFinite());
+  EXPECT_TRUE(ComputeInertiaJacobian(*model, frames, Root::kLeftFoot).array().isNaN().all());
+}
+
 TEST(InertiaTest, StringOutOrderAndRoundTrip) {
   Eigen::Matrix3d I;
   I << 1, 4, 6, 4, 2, 5, 6, 5, 3;

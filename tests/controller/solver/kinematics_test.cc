@@ -218,6 +218,83 @@ TEST(JacobianTest, ComJacobianMatchesFiniteDifferencesForEveryRoot) {
   }
 }
 
+// The solver's own forward kinematics (RobotModel::KinematicTree) against mj_kinematics: every
+// body frame, hinge axis and anchor, and subtree mass/CoM, relative to the torso. Run on the NAO
+// model and on the oblique mini model given a hinge reference angle and a welded body, so every
+// branch of UpdateKinematics is compared.
+void ExpectTreeMatchesMujoco(const RobotModel& model, const mjModel* m) {
+  testing::MjDataPtr d = testing::MakeDataOrDie(m);
+  SolverData data(model);
+  std::mt19937 rng(11);
+  const int torso = model.TorsoBody();
+  for (int trial = 0; trial < 20; ++trial) {
+    const JointVector q = RandomJoints(model, rng);
+    mju_copy(d->qpos, m->qpos0, m->nq);
+    for (int j = 0; j < kNumJoints; ++j)
+      d->qpos[model.JointQposAdr(static_cast<JointId>(j))] = q[j];
+    mj_kinematics(m, d.get());
+    mj_comPos(m, d.get());
+    UpdateKinematics(model, data, q);
+    using Matrix3Row = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    const Eigen::Matrix3d R_W_T = Eigen::Map<const Matrix3Row>(d->xmat + 9 * torso);
+    const Eigen::Vector3d p_W_T = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * torso);
+    const auto& tree = model.KinematicTree();
+    ASSERT_EQ(data.R_T_body.size(), tree.size());
+    for (std::size_t i = 0; i < tree.size(); ++i) {
+      const int b = tree[i].mj_body;
+      const Eigen::Matrix3d R = R_W_T.transpose() * Eigen::Map<const Matrix3Row>(d->xmat + 9 * b);
+      const Eigen::Vector3d p =
+          R_W_T.transpose() * (Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * b) - p_W_T);
+      EXPECT_LE((data.R_T_body[i] - R).cwiseAbs().maxCoeff(), 1e-12) << "body " << b;
+      EXPECT_LE((data.p_T_body[i] - p).norm(), 1e-12) << "body " << b;
+      const Eigen::Vector3d c =
+          R_W_T.transpose() * (Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * b) - p_W_T);
+      const auto ub = static_cast<std::size_t>(b);
+      EXPECT_NEAR(data.subtree_mass_kg[ub], m->body_subtreemass[b], 1e-12);
+      EXPECT_LE((data.subtree_moment_T[ub] / data.subtree_mass_kg[ub] - c).norm(), 1e-12);
+    }
+    for (int j = 0; j < kNumJoints; ++j) {
+      const int id = model.JointMjId(static_cast<JointId>(j));
+      const Eigen::Vector3d axis =
+          R_W_T.transpose() * Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * id);
+      const Eigen::Vector3d anchor =
+          R_W_T.transpose() * (Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * id) - p_W_T);
+      EXPECT_LE((data.axis_T[j] - axis).norm(), 1e-12) << kJointNames[j];
+      EXPECT_LE((data.anchor_T[j] - anchor).norm(), 1e-12) << kJointNames[j];
+    }
+  }
+}
+
+TEST(KinematicsTest, OwnForwardKinematicsMatchesMujocoForEveryBody) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  testing::MjModelPtr nao = testing::LoadModelOrDie(testing::NaoModelPath());
+  ExpectTreeMatchesMujoco(*models.nao, nao.get());
+
+  std::string xml = testing::MiniNaoXml();
+  const std::string yaw = R"(<joint name="HeadYaw" axis="0.1 0 1"/>)";
+  const std::string pitch = R"(<joint name="HeadPitch" axis="0 1 0.2" range="-0.6 0.5"/>)";
+  ASSERT_NE(xml.find(yaw), std::string::npos);
+  ASSERT_NE(xml.find(pitch), std::string::npos);
+  xml.replace(xml.find(yaw), yaw.size(), R"(<joint name="HeadYaw" axis="0.1 0 1" ref="0.3"/>)");
+  xml.replace(
+      xml.find(pitch), pitch.size(),
+      pitch + R"(<body name="camera" pos="0.05 0.01 0.07" quat="0.9 0.1 0.3 0">)"
+              R"(<inertial pos="0.01 0 0.002" mass="0.02" diaginertia="1e-6 2e-6 3e-6"/></body>)");
+  std::shared_ptr<const RobotModel> mini = LoadOrFail(RobotModel::LoadFromString(xml));
+  ASSERT_TRUE(mini);
+  int welded = 0;
+  double max_ref = 0.0;
+  for (const KinematicBody& k : mini->KinematicTree()) {
+    welded += k.joint < 0 ? 1 : 0;
+    max_ref = std::max(max_ref, std::abs(k.q_ref_rad));
+  }
+  EXPECT_EQ(welded, 2);  // the torso and the camera
+  EXPECT_DOUBLE_EQ(max_ref, 0.3);
+  testing::MjModelPtr m = testing::LoadModelFromStringOrDie(xml);
+  ExpectTreeMatchesMujoco(*mini, m.get());
+}
+
 TEST(KinematicsTest, ComAndFeetMatchMujocoAtAnyBasePose) {
   Models models;
   ASSERT_TRUE(models.nao);
