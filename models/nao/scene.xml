@@ -4,9 +4,12 @@
 -->
 <mujoco model="nao_scene">
   <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler"/>
-  <!-- Contact/constraint buffers (MuJoCo 2.2.2 has no arena): room for the robot lying on the
-       floor among a few runtime-added objects. -->
-  <size njmax="1500" nconmax="300"/>
+  <!-- Contact/constraint buffers (MuJoCo 2.2.2 has no arena). Hard falls among six objects, the
+       robot then lying on them, peak at 9 contacts and 41 constraint rows
+       (tests/sim/contact_load_test.cc keeps them under half of these). MuJoCo sizes the mjData
+       stack ~ njmax², and mj_resetData clears it for every trial: njmax 1500 cost 0.44 ms per
+       reset (94 MB stack), 300 costs 0.013 ms (docs/performance.md). -->
+  <size njmax="300" nconmax="75"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
     <global offwidth="1280" offheight="720"/>

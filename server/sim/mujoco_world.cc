@@ -1,5 +1,6 @@
 #include "server/sim/mujoco_world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -44,6 +45,8 @@ void MujocoWorld::ResetToKeyframe(int key) {
   non_foot_object_contact_ = false;
   objects_touched_.assign(scene_->objects.size(), false);
   mj_forward(m, data_);
+  peak_contacts_ = data_->ncon;
+  peak_constraints_ = data_->nefc;
 }
 
 void MujocoWorld::StartPush(int body, const Eigen::Vector3d& force_W, const Eigen::Vector3d& p_W,
@@ -96,6 +99,8 @@ bool MujocoWorld::Step() {
   const mjModel* m = model();
   ApplyPushForce();
   mj_step(m, data_);
+  peak_contacts_ = std::max(peak_contacts_, data_->ncon);
+  peak_constraints_ = std::max(peak_constraints_, data_->nefc);
   for (int w = 0; w < mjNWARNING; ++w) {
     if (data_->warning[w].number > 0) return false;
   }

@@ -54,6 +54,12 @@ class MujocoWorld {
   // Objects (indices into scene().objects) touched by the robot since the last reset.
   const std::vector<bool>& ObjectsTouched() const { return objects_touched_; }
 
+  // Largest number of contacts / constraint rows in any step since the last reset, and the
+  // capacities the scene's <size nconmax njmax> gives (a step beyond them is a MuJoCo warning,
+  // reported as divergence). Tests keep the scene's sizes honest with these.
+  int PeakContacts() const { return peak_contacts_; }
+  int PeakConstraints() const { return peak_constraints_; }
+
   const SceneModel& scene() const { return *scene_; }
   std::shared_ptr<const SceneModel> scene_ptr() const { return scene_; }
   const mjModel* model() const { return scene_->model.get(); }
@@ -71,6 +77,8 @@ class MujocoWorld {
   bool non_foot_object_contact_ = false;
   std::vector<bool> objects_touched_;
   double robot_mass_kg_ = 0.0;
+  int peak_contacts_ = 0;
+  int peak_constraints_ = 0;
 };
 
 }  // namespace safefall

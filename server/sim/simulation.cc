@@ -199,6 +199,10 @@ double Simulation::control_period_s() const {
   return impl_->steps_per_control * impl_->world->timestep_s();
 }
 double Simulation::physics_timestep_s() const { return impl_->world->timestep_s(); }
+Simulation::ContactLoad Simulation::contact_load() const {
+  const MujocoWorld& w = *impl_->world;
+  return {w.PeakContacts(), w.model()->nconmax, w.PeakConstraints(), w.model()->njmax};
+}
 const FallControllerConfig& Simulation::controller_config() const {
   return impl_->options.controller;
 }

@@ -53,6 +53,13 @@ class Simulation {
   double control_period_s() const;
   double physics_timestep_s() const;
 
+  // Contact load since the last reset against the scene's preallocated capacity (MJCF <size>).
+  struct ContactLoad {
+    int peak_contacts = 0, contact_capacity = 0;        // mjData ncon vs nconmax
+    int peak_constraints = 0, constraint_capacity = 0;  // mjData nefc vs njmax
+  };
+  ContactLoad contact_load() const;
+
   // Fills the live state (bodies, joints, CoM/CoP/capture point/support polygon, controller).
   void FillSnapshot(Snapshot& out) const;
   const FallControllerConfig& controller_config() const;
