@@ -117,8 +117,30 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
     if (n == 2) adj_edge = {0, 0};
   }
 
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  // Integration (semi-implicit Euler, step_s) of the rigid body about the pivot P; r = CoM − P.
+  // Free pivot (a corner): Euler's equations I_P ω̇ = τ − ω × I_P ω with I_P = R I_P0 Rᵀ, applied
+  // as R (I_P0 (Rᵀ x)) and inverted as R · I_P0⁺ · Rᵀ (I_P0⁺ computed once; no 3×3 products per
+  // step). I_P0⁺ is the pseudo-inverse: a point mass (use_body_inertia = false) has no inertia
+  // about r, and its undetermined spin about r is kept at zero. Hinge (an edge e): a rotation
+  // about e leaves e · I_P e unchanged, so one angle suffices: φ̈ = e · τ / I_e, r turned about e
+  // by Δφ = φ̇ Δt each step (Rodrigues).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_P0);
+  Eigen::Vector3d inv_moments = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const double lambda = eig.eigenvalues()[i];
+    if (lambda > 1e-9 * eig.eigenvalues().maxCoeff()) inv_moments[i] = 1.0 / lambda;
+  }
+  const Eigen::Matrix3d I_P0_pinv =
+      eig.eigenvectors() * inv_moments.asDiagonal() * eig.eigenvectors().transpose();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // body rotation since t = 0 (free phase)
   Eigen::Vector3d r = r0;
+  double I_e = 1.0, phi_dot_rad_s = 0.0;
+  auto start_hinge = [&] {
+    const Eigen::Vector3d u = R.transpose() * e;
+    I_e = std::max(u.dot(I_P0 * u), 1e-12);
+    phi_dot_rad_s = w.dot(e);
+  };
+  if (hinge) start_hinge();
   const double dt = config_.step_s;
   double t = 0.0;
   double hinge_angle_rad = 0.0;
@@ -128,17 +150,29 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
       out.falls = true;
       break;
     }
-    const Eigen::Matrix3d I_P = R * I_P0 * R.transpose();
     const Eigen::Vector3d tau = r.cross(gravity_force);
     if (hinge) {
-      const double theta_dd = e.dot(tau) / e.dot(I_P * e);
-      w += theta_dd * dt * e;
+      phi_dot_rad_s += e.dot(tau) / I_e * dt;
+      const double dphi = phi_dot_rad_s * dt;
+      // r advanced by Rot(e, Δφ). Δφ ≲ 0.02 rad per step: there the Taylor series to Δφ⁶ / Δφ⁷
+      // are exact in double precision (next terms < 1e-18); larger steps use sin/cos.
+      double c, sn;
+      if (std::abs(dphi) < 0.02) {
+        const double x2 = dphi * dphi;
+        c = 1.0 - x2 * (0.5 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0)));
+        sn = dphi * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0))));
+      } else {
+        c = std::cos(dphi);
+        sn = std::sin(dphi);
+      }
+      r = c * r + sn * e.cross(r) + (1.0 - c) * e.dot(r) * e;
     } else {
-      w += I_P.ldlt().solve(tau - w.cross(I_P * w)) * dt;
+      const Eigen::Vector3d Iw = R * (I_P0 * (R.transpose() * w));
+      w += R * (I_P0_pinv * (R.transpose() * (tau - w.cross(Iw)))) * dt;
+      const double angle = w.norm() * dt;
+      if (angle > 0.0) R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * R;
+      r = R * r0;
     }
-    const double angle = w.norm() * dt;
-    if (angle > 0.0) R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * R;
-    r = R * r0;
     t += dt;
     if (!hinge && config_.model_contact_change && vertex >= 0 && n >= 2) {
       for (int k = 0; k < 2; ++k) {
@@ -147,6 +181,7 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
           out.contact_changed = true;
           e = EdgeAxis(adj_edge[k]);
           w = e * w.dot(e);
+          start_hinge();
           hinge_angle_rad = 0.0;
           break;
         }
@@ -154,10 +189,11 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
     }
     if (hinge) {
       // Rotated back past the start about the hinge: the sole lands flat again, no fall.
-      hinge_angle_rad += w.dot(e) * dt;
+      hinge_angle_rad += phi_dot_rad_s * dt;
       if (hinge_angle_rad < -config_.relanding_angle_rad) break;
     }
   }
+  if (hinge) w = phi_dot_rad_s * e;
   out.time_to_fall_s = t;
   out.p_W_com_end = P + r;
   if (v_out) *v_out = w.cross(r);

@@ -69,6 +69,34 @@ TEST(FallPredictor, ContactChangeFromCornerToEdgeStopsTheBackwardSwing) {
   EXPECT_NEAR(c.heading_deg, 90.0, 15.0);  // hinge about the right edge: its outward normal
 }
 
+// A tip over the corner of a square, exactly along its diagonal, must fall along the diagonal
+// (heading −45°: toward +x +y, API headings clockwise) — with body inertia and as a point mass,
+// with and without the corner → edge change (both adjacent corners land together). A point mass
+// has no inertia about r = CoM − pivot: its spin about r is undetermined, and the predictor's
+// pseudo-inverse keeps it at zero (a plain solve of the singular inertia spun it and bent the fall
+// to −45.3° / −31.2°).
+TEST(FallPredictor, DiagonalCornerTipKeepsItsSymmetryAlsoAsAPointMass) {
+  SupportPolygon square;
+  const std::array<Eigen::Vector2d, 4> c = {
+      Eigen::Vector2d(0.05, 0.05), Eigen::Vector2d(-0.05, 0.05), Eigen::Vector2d(-0.05, -0.05),
+      Eigen::Vector2d(0.05, -0.05)};
+  ASSERT_TRUE(square.SetConvexHull(c));
+  FallPredictorInput in = State({0.04, 0.04, 0.27}, {0.1, 0.1, 0.0});
+  in.p_W_origin = Eigen::Vector2d::Zero();
+  for (bool body_inertia : {true, false}) {
+    for (bool contact_change : {true, false}) {
+      FallPredictorConfig cfg;
+      cfg.use_body_inertia = body_inertia;
+      cfg.model_contact_change = contact_change;
+      const FallPrediction p = FallPredictor(cfg).Predict(square, in);
+      ASSERT_TRUE(p.valid);
+      EXPECT_TRUE(p.pivot_is_vertex);
+      EXPECT_TRUE(p.falls);
+      EXPECT_NEAR(p.heading_deg, -45.0, 0.01) << body_inertia << contact_change;
+    }
+  }
+}
+
 TEST(FallPredictor, TimeToFallMatchesThePendulumTable) {
   // FALL_CONTROL §1.3: l = 0.27 m, θ0 = 10°, θ̇0 = 0.5 rad/s → 0.42 s to the floor (90°); our end
   // is the CoM at 0.12 m (≈ 64°), earlier. Point mass, hinge.
