@@ -25,8 +25,9 @@ struct SwingLegTaskConfig {
   double press_depth_m = 0.005;  // step_*: landing target this far below the floor (firm contact)
   InverseKinematicsConfig ik = [] {
     InverseKinematicsConfig c;
-    c.max_iterations = 6;  // warm-started every tick
-    c.epsilon = 0.1;       // Eq. 5: the step wins over the body placement
+    c.max_iterations = 6;         // warm-started every tick
+    c.min_error_decrease = 0.01;  // a target out of reach (pressing into the floor): stop
+    c.epsilon = 0.1;              // Eq. 5: the step wins over the body placement
     return c;
   }();
 };

@@ -71,11 +71,15 @@ LegVector Step(const RobotModel& model, const SolverData& data,
   // residual, then the rest is solved again (at most once per coordinate).
   LegVector dtheta = LegVector::Zero();
   Eigen::Matrix<double, kNumLegCoords, 1> active = Eigen::Matrix<double, kNumLegCoords, 1>::Ones();
+  // ĴᵀĴ once per step; a pass with clamped columns masks its rows and columns:
+  // (Ĵ A)ᵀ(Ĵ A) = A ĴᵀĴ A for the 0/1 diagonal A of active columns. lazyProduct: a fixed
+  // 11 × 12 × 11 product, coefficient-wise (Eigen's GEMM path packs and blocks for big matrices).
+  const Eigen::Matrix<double, kNumLegCoords, kNumLegCoords> JtJ = J.transpose().lazyProduct(J);
   for (int pass = 0; pass < kNumLegCoords; ++pass) {
-    const Matrix12x11 J_active = J * active.asDiagonal();
-    Eigen::Matrix<double, kNumLegCoords, kNumLegCoords> H = J_active.transpose() * J_active;
+    Eigen::Matrix<double, kNumLegCoords, kNumLegCoords> H =
+        active.asDiagonal() * JtJ * active.asDiagonal();
     H.diagonal().array() += config.lambda * config.lambda;
-    const LegVector d = H.llt().solve(J_active.transpose() * e);
+    const LegVector d = H.llt().solve(active.asDiagonal() * (J.transpose() * e));
     bool clamped = false;
     for (int k = 0; k < kNumLegCoords; ++k) {
       if (active[k] == 0.0) continue;
@@ -151,8 +155,9 @@ InverseKinematicsResult SolveInverseKinematics(const RobotModel& model, SolverDa
                                                JointVector& q_rad) {
   InverseKinematicsResult result;
   ClampToLimits(model, q_rad);
+  double last_error = 0.0;
   for (int it = 0;; ++it) {
-    UpdateKinematics(model, data, q_rad, KinematicsDetail::kFramesAndCom);
+    UpdateKinematics(model, data, q_rad, KinematicsDetail::kLegFrames);
     const TaskErrors e = Errors(data, target);
     result.iterations = it;
     result.position_error_m = e.step.head<3>().norm();
@@ -167,6 +172,13 @@ InverseKinematicsResult SolveInverseKinematics(const RobotModel& model, SolverDa
       result.status = InverseKinematicsStatus::kNotConverged;
       break;
     }
+    const double error = e.step.norm();
+    if (config.min_error_decrease > 0.0 && it > 0 &&
+        error > (1.0 - config.min_error_decrease) * last_error) {
+      result.status = InverseKinematicsStatus::kStalled;
+      break;
+    }
+    last_error = error;
     Step(model, data, target, config, e, q_rad);
   }
   result.limited = false;

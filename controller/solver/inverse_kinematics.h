@@ -36,6 +36,10 @@ struct InverseKinematicsConfig {
   double position_tolerance_m = 5e-4;         // converged when the step task is within both
   double orientation_tolerance_rad = 0.0044;  // 0.25°
   double max_step_rad = 0.3;                  // per-iteration clamp of max |Δθ_k|
+  // Stop early (kStalled) when an iteration shrinks the step error |[Δp; Δφ]| by less than this
+  // fraction: the target is out of reach or a joint limit blocks it, and more iterations only
+  // creep. 0 = never (run to tolerance or max_iterations).
+  double min_error_decrease = 0.0;
 };
 
 struct InverseKinematicsTarget {
@@ -48,6 +52,7 @@ struct InverseKinematicsTarget {
 enum class InverseKinematicsStatus {
   kConverged,     // step task within tolerance
   kNotConverged,  // max_iterations reached (target out of reach or blocked by a joint limit)
+  kStalled,       // the step error stopped shrinking (InverseKinematicsConfig::min_error_decrease)
 };
 
 struct InverseKinematicsResult {
@@ -80,7 +85,7 @@ LegVector InverseKinematicsStep(const RobotModel& model, const SolverData& data,
 // Iterates UpdateKinematics + InverseKinematicsStep until converged or max_iterations. q_rad is
 // the start on entry (first clamped to the joint ranges, coupling applied) and the result on exit
 // (within the joint ranges either way). Only the leg joints change. The kinematics it leaves in
-// `data` are frames and CoM only (KinematicsDetail::kFramesAndCom: no inertias).
+// `data` are the legs' frames only (KinematicsDetail::kLegFrames: no CoM, no arm/head hinges).
 [[nodiscard]] InverseKinematicsResult SolveInverseKinematics(const RobotModel& model,
                                                              SolverData& data,
                                                              const InverseKinematicsTarget& target,

@@ -35,9 +35,7 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
   // neither the axis nor the anchor moves with it: a_T = R_T_P a_P, o_T = p_T_P + R_T_P o_P,
   // R = R_T_P R_P_B Rot(a, q − q_ref) (Rodrigues, KinematicBody), p = o_T − R o_B. The torso
   // (tree[0]) is the frame T itself.
-  data.R_T_body[0].setIdentity();
-  data.p_T_body[0].setZero();
-  for (std::size_t i = 1; i < n; ++i) {
+  auto place = [&](std::size_t i) {
     const KinematicBody& k = tree[i];
     const auto parent = static_cast<std::size_t>(k.parent);
     const Eigen::Matrix3d& R_T_P = data.R_T_body[parent];
@@ -47,7 +45,7 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
     if (k.joint < 0) {
       R.noalias() = R_T_P * k.R_P_B;
       p = p_T_P + R_T_P * k.p_P_B;
-      continue;
+      return;
     }
     const auto j = static_cast<std::size_t>(k.joint);
     const double angle = q_rad[j] - k.q_ref_rad;
@@ -57,6 +55,13 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
     data.axis_T[j].noalias() = R_T_P * k.axis_P;
     data.anchor_T[j] = p_T_P + R_T_P * k.anchor_P;
     p = data.anchor_T[j] - R * k.anchor_B;
+  };
+  data.R_T_body[0].setIdentity();
+  data.p_T_body[0].setZero();
+  if (detail == KinematicsDetail::kLegFrames) {
+    for (int i : model.LegChainTreeIndices()) place(static_cast<std::size_t>(i));
+  } else {
+    for (std::size_t i = 1; i < n; ++i) place(i);
   }
   for (Side s : {Side::kLeft, Side::kRight}) {
     Eigen::Isometry3d& X = data.X_T_foot[Index(s)];
@@ -64,6 +69,21 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
     X.setIdentity();
     X.linear() = data.R_T_body[i];
     X.translation() = data.p_T_body[i];
+  }
+
+  data.inertia_valid = false;
+  if (detail == KinematicsDetail::kLegFrames) {
+    // Nothing else is valid: say so with NaN rather than leave the previous configuration's.
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    for (JointId j : model.NonLegJoints()) {
+      data.axis_T[j].setConstant(kNaN);
+      data.anchor_T[j].setConstant(kNaN);
+    }
+    data.mass_kg = kNaN;
+    data.p_T_com.setConstant(kNaN);
+    data.I_T_com.setConstant(kNaN);
+    data.valid = true;
+    return;
   }
 
   // Subtree mass, first moment and (kFull) second moment about the torso origin: each body's own

@@ -39,11 +39,13 @@ using LegJacobian = Eigen::Matrix<double, 6, 6>;                     // Eq. 1–
 using FootToFootJacobian = Eigen::Matrix<double, 6, kNumLegCoords>;  // Eq. 4, (6 x 11)
 using ComJacobian = Eigen::Matrix<double, 3, kNumCoords>;            // (3 x 23)
 
-// How much UpdateKinematics computes. kFramesAndCom: body frames, hinge axes/anchors, foot
-// frames, subtree masses and first moments (everything but the inertias), which is all that
-// estimation needs every tick. kFull adds the subtree second moments and the centroidal inertia
+// How much UpdateKinematics computes. kLegFrames: the frames of the two leg chains only (leg
+// hinge axes/anchors, foot frames), all the inverse kinematics needs; the other hinges' axes and
+// anchors and the CoM are NaN. kFramesAndCom: every body frame, hinge axis/anchor, subtree
+// masses and first moments (everything but the inertias), which is all that estimation needs
+// every tick. kFull adds the subtree second moments and the centroidal inertia
 // (CentroidalInertia_T, ComputeInertiaJacobian); without them those return NaN.
-enum class KinematicsDetail : int { kFramesAndCom, kFull };
+enum class KinematicsDetail : int { kLegFrames, kFramesAndCom, kFull };
 
 // Forward kinematics at q with the torso at the origin (RobotModel::KinematicTree): hinge
 // axes/anchors, foot frames, per-body subtree mass and first moment, total CoM and — with kFull —

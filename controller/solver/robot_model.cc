@@ -356,6 +356,14 @@ RobotModelLoad RobotModel::Build(mjModel* mj_raw, const RobotModelConfig& config
   for (Side s : {Side::kLeft, Side::kRight}) {
     r.foot_tree_index_[Index(s)] = tree_index[static_cast<std::size_t>(r.foot_body_[Index(s)])];
   }
+  for (std::size_t i = 1; i < r.tree_.size(); ++i) {
+    const int b = r.tree_[i].mj_body;
+    if (IsDescendant(m, r.foot_body_[0], b) || IsDescendant(m, r.foot_body_[1], b)) {
+      r.leg_chain_.push_back(static_cast<int>(i));
+    } else if (r.tree_[i].joint >= 0) {
+      r.non_leg_joints_.push_back(static_cast<JointId>(r.tree_[i].joint));
+    }
+  }
   return {std::move(model), ""};
 }
 

@@ -182,6 +182,10 @@ class RobotModel {
   const std::vector<KinematicBody>& KinematicTree() const { return tree_; }
   int NumMjBodies() const { return num_mj_bodies_; }  // size of SolverData's per-body arrays
   int FootTreeIndex(Side s) const { return foot_tree_index_[Index(s)]; }
+  // Tree indices of the bodies between the torso and either foot (torso excluded), parents first;
+  // and the joints not on those chains (arms, head).
+  const std::vector<int>& LegChainTreeIndices() const { return leg_chain_; }
+  const std::vector<JointId>& NonLegJoints() const { return non_leg_joints_; }
   int TorsoBody() const { return torso_body_; }
   int FootBody(Side s) const { return foot_body_[Index(s)]; }
   int JointQposAdr(JointId j) const { return qpos_adr_[j]; }
@@ -200,6 +204,8 @@ class RobotModel {
   std::vector<KinematicBody> tree_;
   int num_mj_bodies_ = 0;
   std::array<int, 2> foot_tree_index_{-1, -1};
+  std::vector<int> leg_chain_;
+  std::vector<JointId> non_leg_joints_;
   std::array<JointId, kNumCoords> coord_joint_{};
   std::array<int, kNumJoints> joint_coord_{};
   std::array<std::array<JointId, 6>, 2> leg_joints_{};
