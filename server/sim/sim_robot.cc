@@ -30,14 +30,18 @@ Capabilities SimRobot::GetCapabilities() const {
   return c;
 }
 
+double SimRobot::Noise(double sigma) {
+  // No draw for a noise-free channel (the ideal profile reads 34 channels per tick).
+  return sigma > 0.0 ? sigma * unit_normal_(rng_) : 0.0;
+}
+
 void SimRobot::ReadSensors(SensorFrame& out) {
   const SceneModel& scene = world_.scene();
   const mjData* d = world_.data();
   out.time_s = d->time;
   out.has_qdot = profile_.joint_velocities;
   for (int j = 0; j < kNumJoints; ++j) {
-    out.q_rad[j] =
-        d->qpos[scene.joint_qpos[j]] + profile_.joint_angle_noise_rad * unit_normal_(rng_);
+    out.q_rad[j] = d->qpos[scene.joint_qpos[j]] + Noise(profile_.joint_angle_noise_rad);
     out.qdot_rad_s[j] = out.has_qdot ? d->qvel[scene.joint_dof[j]] : 0.0;
   }
   for (int i = 0; i < 3; ++i) {
@@ -48,15 +52,13 @@ void SimRobot::ReadSensors(SensorFrame& out) {
   const mjtNum* q = d->xquat + 4 * scene.torso_body;
   const Eigen::Quaterniond R(q[0], q[1], q[2], q[3]);
   const Eigen::Matrix3d M = R.toRotationMatrix();
-  out.roll_rad = std::atan2(M(2, 1), M(2, 2)) + profile_.imu_angle_noise_rad * unit_normal_(rng_);
-  out.pitch_rad = std::asin(std::clamp(-M(2, 0), -1.0, 1.0)) +
-                  profile_.imu_angle_noise_rad * unit_normal_(rng_);
+  out.roll_rad = std::atan2(M(2, 1), M(2, 2)) + Noise(profile_.imu_angle_noise_rad);
+  out.pitch_rad = std::asin(std::clamp(-M(2, 0), -1.0, 1.0)) + Noise(profile_.imu_angle_noise_rad);
   out.has_yaw = profile_.has_yaw;
   yaw_bias_rad_ += profile_.yaw_drift_rad_s * profile_.control_period_s;
   out.yaw_rad = out.has_yaw ? std::atan2(M(1, 0), M(0, 0)) + yaw_bias_rad_ : 0.0;
   for (int f = 0; f < kNumFsrs; ++f) {
-    out.fsr_N[f] =
-        std::max(0.0, d->sensordata[scene.fsr_adr[f]] + profile_.fsr_noise_N * unit_normal_(rng_));
+    out.fsr_N[f] = std::max(0.0, d->sensordata[scene.fsr_adr[f]] + Noise(profile_.fsr_noise_N));
   }
 }
 

@@ -44,6 +44,7 @@ class SimRobot final : public RobotInterface {
   Profile profile_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
+  double Noise(double sigma);  // sigma · N(0, 1), or 0 without a draw when sigma is 0
   std::array<Pending, kMaxPending> pending_{};
   int pending_head_ = 0, pending_count_ = 0;
   JointVector applied_target_rad_{};
