@@ -48,6 +48,12 @@ safefall_library(safefall_solver DIRS controller/solver
   LIBS mujoco::mujoco Eigen3::Eigen)
 safefall_library(safefall_controller DIRS controller controller/estimation controller/fall
   LIBS safefall_solver)
+# The per-tick numeric kernels (fixed-size Eigen: kinematics, Jacobians, IK, the fall predictor)
+# gain from -O3's unrolling and vectorisation (docs/performance.md); the rest stays at the build
+# type's level. Debug builds keep -O0.
+foreach(lib safefall_solver safefall_controller)
+  target_compile_options(${lib} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3 -Wno-restrict>)
+endforeach()
 safefall_library(safefall_sim DIRS server/sim
   LIBS safefall_controller nlohmann_json::nlohmann_json Threads::Threads)
 safefall_library(safefall_session DIRS server/session

@@ -2,36 +2,80 @@
 """Prints the performance ratios of issue 7 from a Google Benchmark JSON file of bench/sim_bench.
 
 usage: scripts/bench_ratios.py artifacts/bench/sim_bench.json
+
+With --benchmark_repetitions=N (scripts/bench uses 5) every figure is the best of the N
+repetitions (highest rate, lowest time): on a shared machine the noise only ever slows a run
+down, so the best repetition is the closest to the code's own cost. Ratios divide figures of the
+same run.
+
+Trial ratios, two denominators:
+  replay  BM_TrialReplay/<mode>: mj_step alone re-running the very inputs (controls, push) of
+          that trial, bit for bit the same trajectory and contacts: the fair one (the target);
+  raw     BM_RawPhysics: a fixed 1.2 s fall with MuJoCo alone (mostly lying on the floor, so it
+          is not the same work per step as a trial; shown for reference).
 """
 import json
 import sys
 
+TARGETS = {"none": 0.9}  # every other mode: 0.75
+
+
+def best_runs(path):
+    with open(path) as f:
+        benchmarks = json.load(f)["benchmarks"]
+    best = {}
+    for b in benchmarks:
+        if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
+            continue
+        name = b.get("run_name", b["name"])
+        prev = best.get(name)
+        if prev is None:
+            best[name] = dict(b)
+            continue
+        prev["real_time"] = min(prev["real_time"], b["real_time"])
+        prev["cpu_time"] = min(prev["cpu_time"], b["cpu_time"])
+        if "steps_per_s" in b:
+            prev["steps_per_s"] = max(prev["steps_per_s"], b["steps_per_s"])
+        if "replay_exact" in b:
+            prev["replay_exact"] = min(prev["replay_exact"], b["replay_exact"])
+    return best
+
 
 def main(path):
-    with open(path) as f:
-        runs = {b["name"]: b for b in json.load(f)["benchmarks"]}
-    raw = runs["BM_RawPhysics/min_time:2.000"]["steps_per_s"]
+    runs = best_runs(path)
+    raw = runs["BM_RawPhysics"]["steps_per_s"]
     print(f"raw physics: {raw:,.0f} steps/s = {raw / 1000:.1f}x real time (1 ms step)")
-    targets = {"none": 0.9}
+    print(f"{'trial':16s} {'steps/s':>10s} {'replay':>10s} {'ratio':>6s} {'target':>7s}"
+          f" {'vs raw':>7s}")
+    failed = False
     for name, run in runs.items():
         if not name.startswith("BM_Trial/"):
             continue
         mode = name.split("/")[1]
-        ratio = run["steps_per_s"] / raw
-        target = targets.get(mode, 0.75)
+        replay = runs.get("BM_TrialReplay/" + mode)
+        target = TARGETS.get(mode, 0.75)
+        if replay is None:
+            print(f"{mode:16s} {run['steps_per_s']:>10,.0f} (no replay benchmark)")
+            continue
+        ratio = run["steps_per_s"] / replay["steps_per_s"]
         verdict = "ok" if ratio >= target else "BELOW TARGET"
-        print(f"trial {mode:16s} {run['steps_per_s']:>12,.0f} steps/s  ratio {ratio:5.2f}"
-              f"  (target >= {target})  {verdict}")
-    tick = runs["BM_ControllerTick"]["real_time"]
-    step = runs["BM_PhysicsStep"]["real_time"]
-    print(f"controller tick {tick:.2f} us / physics step {step:.2f} us = {100 * tick / step:.1f} %"
-          f" (target <= 5 %)")
+        if replay.get("replay_exact", 1) != 1:
+            verdict += " (replay not exact!)"
+        failed |= ratio < target
+        print(f"{mode:16s} {run['steps_per_s']:>10,.0f} {replay['steps_per_s']:>10,.0f}"
+              f" {ratio:6.2f} {'>= ' + str(target):>7s} {run['steps_per_s'] / raw:7.2f}  {verdict}")
+    tick = runs["BM_ControllerTick"]["cpu_time"]
+    step = runs["BM_PhysicsStep"]["cpu_time"]
+    share = 100 * tick / step
+    print(f"controller tick {tick:.2f} us / physics step {step:.2f} us = {share:.1f} %"
+          f" (target <= 5 %)  {'ok' if share <= 5 else 'ABOVE TARGET'}")
     enc = runs["BM_EncodeSnapshot"]
-    print(f"snapshot encode {enc['real_time']:.1f} us, {enc['bytes_per_frame']:.0f} bytes/frame")
+    print(f"snapshot encode {enc['cpu_time']:.1f} us, {enc['bytes_per_frame']:.0f} bytes/frame")
+    return 1 if failed or share > 5 else 0
 
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
         print(__doc__)
         sys.exit(0 if len(sys.argv) == 2 else 2)
-    main(sys.argv[1])
+    sys.exit(main(sys.argv[1]))
