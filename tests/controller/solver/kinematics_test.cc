@@ -295,6 +295,33 @@ TEST(KinematicsTest, OwnForwardKinematicsMatchesMujocoForEveryBody) {
   ExpectTreeMatchesMujoco(*mini, m.get());
 }
 
+// KinematicsDetail::kLegFrames (the IK's per-iteration pass): the legs' frames exactly as the
+// full pass computes them, and everything it skipped NaN rather than the previous configuration's.
+TEST(KinematicsTest, LegFramesOnlyMatchTheFullPassAndMarkTheRestNaN) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  const RobotModel& model = *models.nao;
+  SolverData full(model), legs(model);
+  std::mt19937 rng(5);
+  const JointVector q = RandomJoints(model, rng);
+  UpdateKinematics(model, full, q, KinematicsDetail::kFull);
+  UpdateKinematics(model, legs, RandomJoints(model, rng), KinematicsDetail::kFull);
+  UpdateKinematics(model, legs, q, KinematicsDetail::kLegFrames);
+  for (Side s : {Side::kLeft, Side::kRight}) {
+    EXPECT_TRUE(FootPose_T(legs, s).isApprox(FootPose_T(full, s), 0.0));
+    for (JointId j : model.LegJoints(s)) {
+      EXPECT_EQ(legs.axis_T[j], full.axis_T[j]) << kJointNames[j];
+      EXPECT_EQ(legs.anchor_T[j], full.anchor_T[j]) << kJointNames[j];
+    }
+  }
+  EXPECT_EQ(model.NonLegJoints().size(), 12u);  // 2 × 5 arm + 2 head hinges
+  for (JointId j : model.NonLegJoints()) EXPECT_TRUE(legs.axis_T[j].array().isNaN().all());
+  EXPECT_TRUE(legs.p_T_com.array().isNaN().all());
+  EXPECT_FALSE(legs.inertia_valid);
+  EXPECT_TRUE(ComputeLegJacobian(model, legs, Side::kRight)
+                  .isApprox(ComputeLegJacobian(model, full, Side::kRight), 0.0));
+}
+
 TEST(KinematicsTest, ComAndFeetMatchMujocoAtAnyBasePose) {
   Models models;
   ASSERT_TRUE(models.nao);
