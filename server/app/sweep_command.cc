@@ -46,7 +46,7 @@ constexpr const char* kSweepUsage =
     "  --random N          N random trials instead of the grid\n"
     "  --seed S            base seed (default 1); trial i uses seed S + i\n"
     "  --threads N         worker threads (default: all cores)\n"
-    "  --shard I/N         run only trials with index %% N == I (for job arrays); merge the\n"
+    "  --shard I/N         run only trials with index % N == I (for job arrays); merge the\n"
     "                      shards with `safefall sweep-merge`\n"
     "  --out FILE          JSON Lines results (default: sweep.jsonl)\n"
     "  --summary FILE      fall-direction map as JSON (default: <out>.summary.json)\n"

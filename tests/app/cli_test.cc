@@ -57,6 +57,7 @@ TEST(Cli, EveryCommandHasHelp) {
     const ExecResult r = Exec(c);
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("usage"), std::string::npos) << c;
+    EXPECT_EQ(r.out.find("%%"), std::string::npos) << c << ": printf escaping in plain text";
   }
   EXPECT_EQ(Exec("frobnicate").status, 2);
 }
