@@ -9,12 +9,14 @@ down, so the best repetition is the closest to the code's own cost. Ratios divid
 same run.
 
 Trial ratios, two denominators:
-  replay  BM_TrialReplay/<mode>: mj_step alone re-running the very inputs (controls, push) of
-          that trial, bit for bit the same trajectory and contacts: the fair one (the target);
+  replay  BM_TrialVsReplay/<mode>: mj_step alone re-running the very inputs (controls, push) of
+          that trial, bit for bit the same trajectory and contacts, timed in alternating pairs
+          with the trial; its `ratio` (median over pairs, then over repetitions) is the target;
   raw     BM_RawPhysics: a fixed 1.2 s fall with MuJoCo alone (mostly lying on the floor, so it
           is not the same work per step as a trial; shown for reference).
 """
 import json
+import statistics
 import sys
 
 TARGETS = {"none": 0.9}  # every other mode: 0.75
@@ -24,20 +26,26 @@ def best_runs(path):
     with open(path) as f:
         benchmarks = json.load(f)["benchmarks"]
     best = {}
+    ratios = {}
     for b in benchmarks:
         if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
             continue
         name = b.get("run_name", b["name"])
+        if "ratio" in b:
+            ratios.setdefault(name, []).append(b["ratio"])
         prev = best.get(name)
         if prev is None:
             best[name] = dict(b)
             continue
         prev["real_time"] = min(prev["real_time"], b["real_time"])
         prev["cpu_time"] = min(prev["cpu_time"], b["cpu_time"])
-        if "steps_per_s" in b:
-            prev["steps_per_s"] = max(prev["steps_per_s"], b["steps_per_s"])
+        for key in ("steps_per_s", "trial_steps_per_s", "replay_steps_per_s"):
+            if key in b:
+                prev[key] = max(prev[key], b[key])
         if "replay_exact" in b:
             prev["replay_exact"] = min(prev["replay_exact"], b["replay_exact"])
+    for name, values in ratios.items():
+        best[name]["ratio"] = statistics.median(values)
     return best
 
 
@@ -47,22 +55,24 @@ def main(path):
     print(f"raw physics: {raw:,.0f} steps/s = {raw / 1000:.1f}x real time (1 ms step)")
     print(f"{'trial':16s} {'steps/s':>10s} {'replay':>10s} {'ratio':>6s} {'target':>7s}"
           f" {'vs raw':>7s}")
+    print("  (steps/s: best repetition of the trial and of its replay; ratio: median of the")
+    print("   alternating trial/replay pairs; vs raw: BM_Trial / BM_RawPhysics, best of each)")
     failed = False
     for name, run in runs.items():
         if not name.startswith("BM_Trial/"):
             continue
         mode = name.split("/")[1]
-        replay = runs.get("BM_TrialReplay/" + mode)
+        pair = runs.get("BM_TrialVsReplay/" + mode)
         target = TARGETS.get(mode, 0.75)
-        if replay is None:
-            print(f"{mode:16s} {run['steps_per_s']:>10,.0f} (no replay benchmark)")
+        if pair is None:
+            print(f"{mode:16s} {run['steps_per_s']:>10,.0f} (no BM_TrialVsReplay/{mode})")
             continue
-        ratio = run["steps_per_s"] / replay["steps_per_s"]
+        ratio = pair["ratio"]
         verdict = "ok" if ratio >= target else "BELOW TARGET"
-        if replay.get("replay_exact", 1) != 1:
+        if pair.get("replay_exact", 1) != 1:
             verdict += " (replay not exact!)"
         failed |= ratio < target
-        print(f"{mode:16s} {run['steps_per_s']:>10,.0f} {replay['steps_per_s']:>10,.0f}"
+        print(f"{mode:16s} {pair['trial_steps_per_s']:>10,.0f} {pair['replay_steps_per_s']:>10,.0f}"
               f" {ratio:6.2f} {'>= ' + str(target):>7s} {run['steps_per_s'] / raw:7.2f}  {verdict}")
     tick = runs["BM_ControllerTick"]["cpu_time"]
     step = runs["BM_PhysicsStep"]["cpu_time"]
