@@ -2,6 +2,8 @@
 // body, and the encoders of every response. Pure nlohmann_json, no networking; used by the HTTP
 // and WebSocket server (server/api), the CLI (`safefall trial`) and the tests.
 //
+// Implemented in json_parse.cc (the parsers) and json_encode.cc (the encoders).
+//
 // Reads: request bodies (nlohmann::json objects). Writes: the sim_types structs, or an ApiError
 // naming the offending field. Parameters: ValidationLimits (the documented ranges).
 //
