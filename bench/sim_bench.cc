@@ -236,7 +236,9 @@ SAFEFALL_TRIAL_BENCH(step_right_is, "step_right+is");
 SAFEFALL_TRIAL_BENCH(auto, "auto");
 
 // One controller tick on a standing robot (balancing: estimate + detect).
-void BM_ControllerTick(benchmark::State& state) {
+// `with_truth`: the oracle estimator (ground-truth torso pose, the simulation's default) or the
+// hardware path (IMU attitude + anchor foot, Eq. 10–13).
+void ControllerTick(benchmark::State& state, bool with_truth) {
   MujocoWorld world(Scene());
   world.ResetToKeyframe(world.scene().KeyframeOf("stand"));
   SimRobot robot(world, Profile::Ideal(), 1);
@@ -248,13 +250,23 @@ void BM_ControllerTick(benchmark::State& state) {
   JointCommand command;
   robot.ReadSensors(sensors);
   robot.ReadGroundTruth(truth);
-  controller->Reset(sensors, &truth, sensors.q_rad);
+  const GroundTruth* t = with_truth ? &truth : nullptr;
+  controller->Reset(sensors, t, sensors.q_rad);
+  // New joint angles every tick, as on a real robot (a repeated configuration would let the
+  // solver skip its kinematics): one knee alternates by 1 µrad.
+  const double knee_rad = sensors.q_rad[kLKneePitch];
+  bool odd = false;
   for (auto _ : state) {
-    controller->Update(sensors, &truth, command);
+    sensors.q_rad[kLKneePitch] = knee_rad + (odd ? 1e-6 : 0.0);
+    odd = !odd;
+    controller->Update(sensors, t, command);
     benchmark::DoNotOptimize(command);
   }
 }
+void BM_ControllerTick(benchmark::State& state) { ControllerTick(state, true); }
+void BM_ControllerTickImu(benchmark::State& state) { ControllerTick(state, false); }
 BENCHMARK(BM_ControllerTick)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControllerTickImu)->Unit(benchmark::kMicrosecond);
 
 // One physics step, for the tick-to-step ratio.
 void BM_PhysicsStep(benchmark::State& state) {

@@ -79,6 +79,10 @@ def main(path):
     share = 100 * tick / step
     print(f"controller tick {tick:.2f} us / physics step {step:.2f} us = {share:.1f} %"
           f" (target <= 5 %)  {'ok' if share <= 5 else 'ABOVE TARGET'}")
+    imu = runs.get("BM_ControllerTickImu")
+    if imu:
+        print(f"controller tick without ground truth (IMU + anchor foot) {imu['cpu_time']:.2f} us"
+              f" = {100 * imu['cpu_time'] / step:.1f} % of a physics step")
     enc = runs["BM_EncodeSnapshot"]
     print(f"snapshot encode {enc['cpu_time']:.1f} us, {enc['bytes_per_frame']:.0f} bytes/frame")
     return 1 if failed or share > 5 else 0

@@ -6,7 +6,7 @@ namespace safefall {
 
 void ComputeBalanceState(const RobotModel& model, SolverData& data, const BalanceInput& input,
                          const BalanceConfig& config, BalanceState& out) {
-  UpdateKinematics(model, data, input.q_rad, KinematicsDetail::kFramesAndCom);
+  EnsureKinematics(model, data, input.q_rad, KinematicsDetail::kFramesAndCom);
   out.p_W_com = Com_W(data, input.base);
   out.v_W_com = input.has_velocity ? ComVelocity_W(model, data, input.base, input.v_W_torso,
                                                    input.omega_W_torso, input.qdot_rad_s)

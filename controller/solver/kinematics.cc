@@ -28,6 +28,7 @@ Eigen::Isometry3d BasePose::X_W_T() const {
 void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad,
                       KinematicsDetail detail) {
   data.q_rad = q_rad;
+  data.detail = detail;
   const std::vector<KinematicBody>& tree = model.KinematicTree();
   const std::size_t n = tree.size();
 
@@ -119,6 +120,12 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
           ? Eigen::Matrix3d(data.subtree_inertia_T[ut] - data.mass_kg * PointInertia(data.p_T_com))
           : Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
   data.valid = true;
+}
+
+void EnsureKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad,
+                      KinematicsDetail detail) {
+  if (data.valid && data.detail >= detail && data.q_rad == q_rad) return;
+  UpdateKinematics(model, data, q_rad, detail);
 }
 
 const Eigen::Isometry3d& FootPose_T(const SolverData& data, Side side) {

@@ -45,7 +45,7 @@ using ComJacobian = Eigen::Matrix<double, 3, kNumCoords>;            // (3 x 23)
 // masses and first moments (everything but the inertias), which is all that estimation needs
 // every tick. kFull adds the subtree second moments and the centroidal inertia
 // (CentroidalInertia_T, ComputeInertiaJacobian); without them those return NaN.
-enum class KinematicsDetail : int { kLegFrames, kFramesAndCom, kFull };
+// (The enum itself is declared in solver_data.h, which records the level of its contents.)
 
 // Forward kinematics at q with the torso at the origin (RobotModel::KinematicTree): hinge
 // axes/anchors, foot frames, per-body subtree mass and first moment, total CoM and — with kFull —
@@ -53,6 +53,10 @@ enum class KinematicsDetail : int { kLegFrames, kFramesAndCom, kFull };
 // below.
 void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad,
                       KinematicsDetail detail = KinematicsDetail::kFull);
+// UpdateKinematics unless `data` already holds at least `detail` for exactly these angles (the
+// same q gives the same result, so a caller that has just run it does not pay twice).
+void EnsureKinematics(const RobotModel& model, SolverData& data, const JointVector& q_rad,
+                      KinematicsDetail detail);
 
 // Pose of a foot's ankle frame in the torso frame (X_T_A) / in the world (X_W_A).
 const Eigen::Isometry3d& FootPose_T(const SolverData& data, Side side);

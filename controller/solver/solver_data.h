@@ -19,6 +19,11 @@
 #include "controller/solver/robot_model.h"
 
 namespace safefall {
+// How much UpdateKinematics computes (kinematics.h documents the levels), least to most.
+enum class KinematicsDetail : int { kLegFrames, kFramesAndCom, kFull };
+}  // namespace safefall
+
+namespace safefall {
 
 class SolverData {
  public:
@@ -30,6 +35,7 @@ class SolverData {
   // ---- written by UpdateKinematics -------------------------------------------------------------
   bool valid = false;   // UpdateKinematics has run
   JointVector q_rad{};  // the configuration the fields below belong to
+  KinematicsDetail detail = KinematicsDetail::kLegFrames;  // how much of them it computed
 
   // Per body of RobotModel::KinematicTree() (same index): body frame in T.
   std::vector<Eigen::Matrix3d> R_T_body;

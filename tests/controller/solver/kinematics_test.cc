@@ -322,6 +322,30 @@ TEST(KinematicsTest, LegFramesOnlyMatchTheFullPassAndMarkTheRestNaN) {
                   .isApprox(ComputeLegJacobian(model, full, Side::kRight), 0.0));
 }
 
+// EnsureKinematics recomputes exactly when the angles differ or more detail is asked for.
+TEST(KinematicsTest, EnsureKinematicsSkipsOnlyWhatIsAlreadyThere) {
+  Models models;
+  ASSERT_TRUE(models.nao);
+  const RobotModel& model = *models.nao;
+  SolverData data(model), fresh(model);
+  std::mt19937 rng(8);
+  const JointVector q = RandomJoints(model, rng), q2 = RandomJoints(model, rng);
+  UpdateKinematics(model, data, q, KinematicsDetail::kFramesAndCom);
+  const Eigen::Vector3d marker(1, 2, 3);
+  data.p_T_com = marker;  // a skipped call leaves it, a recomputation overwrites it
+  EnsureKinematics(model, data, q, KinematicsDetail::kLegFrames);
+  EnsureKinematics(model, data, q, KinematicsDetail::kFramesAndCom);
+  EXPECT_EQ(data.p_T_com, marker);
+  EnsureKinematics(model, data, q, KinematicsDetail::kFull);  // more detail: recomputed
+  EXPECT_TRUE(data.inertia_valid);
+  EXPECT_NE(data.p_T_com, marker);
+  EnsureKinematics(model, data, q2, KinematicsDetail::kFramesAndCom);  // new angles
+  UpdateKinematics(model, fresh, q2, KinematicsDetail::kFramesAndCom);
+  EXPECT_EQ(data.p_T_com, fresh.p_T_com);
+  EXPECT_TRUE(FootPose_T(data, Side::kLeft).isApprox(FootPose_T(fresh, Side::kLeft), 0.0));
+  EXPECT_FALSE(data.inertia_valid);
+}
+
 TEST(KinematicsTest, ComAndFeetMatchMujocoAtAnyBasePose) {
   Models models;
   ASSERT_TRUE(models.nao);
