@@ -2,20 +2,9 @@
 
 #include <limits>
 
+#include "controller/solver/spatial.h"
+
 namespace safefall {
-namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
-Eigen::Matrix3d PointInertia(const Eigen::Vector3d& p) {
-  return p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose();
-}
-
-}  // namespace
 
 StrungOutInertia StringOut(const Eigen::Matrix3d& I) {
   StrungOutInertia v;

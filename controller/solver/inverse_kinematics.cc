@@ -4,17 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controller/solver/spatial.h"
+
 namespace safefall {
 namespace {
 
 using Matrix12x11 = Eigen::Matrix<double, 12, kNumLegCoords>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 // Rotation vector of R (axis · angle).
 Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {

@@ -3,13 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include "controller/solver/spatial.h"
+
 namespace safefall {
 namespace {
-
-// |p|²E − p pᵀ
-Eigen::Matrix3d PointInertia(const Eigen::Vector3d& p) {
-  return p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose();
-}
 
 // Coupling factor of hinge j on its coordinate: the slave turns multiplier rad per rad.
 double CoordFactor(const RobotModel& model, int j) {

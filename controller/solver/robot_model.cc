@@ -11,6 +11,7 @@
 #include <string>
 
 #include "controller/joint_speed_limits.h"
+#include "controller/solver/spatial.h"
 
 namespace safefall {
 namespace {
@@ -335,13 +336,10 @@ RobotModelLoad RobotModel::Build(mjModel* mj_raw, const RobotModelConfig& config
         k.anchor_B = Eigen::Map<const Eigen::Vector3d>(m->jnt_pos + 3 * jnt);
         k.q_ref_rad = m->qpos0[m->jnt_qposadr[jnt]];
       }
-      const Eigen::Vector3d& a = k.axis_B;
-      Eigen::Matrix3d a_cross;
-      a_cross << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-      k.axis_P = k.R_P_B * a;
+      k.axis_P = k.R_P_B * k.axis_B;
       k.anchor_P = k.p_P_B + k.R_P_B * k.anchor_B;
-      k.R_P_B_cross = k.R_P_B * a_cross;
-      k.R_P_B_outer = k.axis_P * a.transpose();
+      k.R_P_B_cross = k.R_P_B * Skew(k.axis_B);
+      k.R_P_B_outer = k.axis_P * k.axis_B.transpose();
     }
     k.mass_kg = m->body_mass[b];
     k.p_B_com = Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * b);
