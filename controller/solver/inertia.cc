@@ -30,7 +30,7 @@ Eigen::Matrix3d RotateInertia(const Eigen::Matrix3d& R_B_A, const Eigen::Matrix3
 }
 
 InertiaJacobian ComputeInertiaJacobian(const RobotModel& model, const SolverData& data, Root root) {
-  if (!data.inertia_valid) {
+  if (!data.inertia_valid()) {
     return InertiaJacobian::Constant(std::numeric_limits<double>::quiet_NaN());
   }
   InertiaJacobian J = InertiaJacobian::Zero();

@@ -69,7 +69,6 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
     X.translation() = data.p_T_body[i];
   }
 
-  data.inertia_valid = false;
   if (detail == KinematicsDetail::kLegFrames) {
     // Nothing else is valid: say so with NaN rather than leave the previous configuration's.
     constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -111,7 +110,6 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
   const auto ut = static_cast<std::size_t>(model.TorsoBody());
   data.mass_kg = data.subtree_mass_kg[ut];
   data.p_T_com = data.subtree_moment_T[ut] / data.mass_kg;
-  data.inertia_valid = inertia;
   data.I_T_com =
       inertia
           ? Eigen::Matrix3d(data.subtree_inertia_T[ut] - data.mass_kg * PointInertia(data.p_T_com))

@@ -51,9 +51,9 @@ class SolverData {
 
   // Whole body: total mass [kg], CoM in T [m], centroidal CRB inertia about the CoM in T
   // [kg·m²] (Eq. 9's I, FALL_CONTROL §4.2). The inertias (I_T_com, subtree_inertia_T) are
-  // computed only by UpdateKinematics(…, KinematicsDetail::kFull): inertia_valid says so, and
+  // computed only by UpdateKinematics(…, KinematicsDetail::kFull): inertia_valid() says so, and
   // I_T_com is NaN otherwise.
-  bool inertia_valid = false;
+  bool inertia_valid() const { return valid && detail == KinematicsDetail::kFull; }
   double mass_kg = 0.0;
   Eigen::Vector3d p_T_com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d I_T_com = Eigen::Matrix3d::Zero();

@@ -125,8 +125,8 @@ TEST(InertiaTest, FramesOnlyKinematicsLeaveNoStaleInertia) {
   UpdateKinematics(*model, full, q, KinematicsDetail::kFull);
   UpdateKinematics(*model, frames, RandomJoints(*model, rng), KinematicsDetail::kFull);
   UpdateKinematics(*model, frames, q, KinematicsDetail::kFramesAndCom);
-  EXPECT_TRUE(full.inertia_valid);
-  EXPECT_FALSE(frames.inertia_valid);
+  EXPECT_TRUE(full.inertia_valid());
+  EXPECT_FALSE(frames.inertia_valid());
   EXPECT_EQ(frames.p_T_com, full.p_T_com);
   for (Side s : {Side::kLeft, Side::kRight}) {
     EXPECT_TRUE(FootPose_T(frames, s).isApprox(FootPose_T(full, s), 0.0));

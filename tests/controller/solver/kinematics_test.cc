@@ -317,7 +317,7 @@ TEST(KinematicsTest, LegFramesOnlyMatchTheFullPassAndMarkTheRestNaN) {
   EXPECT_EQ(model.NonLegJoints().size(), 12u);  // 2 × 5 arm + 2 head hinges
   for (JointId j : model.NonLegJoints()) EXPECT_TRUE(legs.axis_T[j].array().isNaN().all());
   EXPECT_TRUE(legs.p_T_com.array().isNaN().all());
-  EXPECT_FALSE(legs.inertia_valid);
+  EXPECT_FALSE(legs.inertia_valid());
   EXPECT_TRUE(ComputeLegJacobian(model, legs, Side::kRight)
                   .isApprox(ComputeLegJacobian(model, full, Side::kRight), 0.0));
 }
@@ -337,13 +337,13 @@ TEST(KinematicsTest, EnsureKinematicsSkipsOnlyWhatIsAlreadyThere) {
   EnsureKinematics(model, data, q, KinematicsDetail::kFramesAndCom);
   EXPECT_EQ(data.p_T_com, marker);
   EnsureKinematics(model, data, q, KinematicsDetail::kFull);  // more detail: recomputed
-  EXPECT_TRUE(data.inertia_valid);
+  EXPECT_TRUE(data.inertia_valid());
   EXPECT_NE(data.p_T_com, marker);
   EnsureKinematics(model, data, q2, KinematicsDetail::kFramesAndCom);  // new angles
   UpdateKinematics(model, fresh, q2, KinematicsDetail::kFramesAndCom);
   EXPECT_EQ(data.p_T_com, fresh.p_T_com);
   EXPECT_TRUE(FootPose_T(data, Side::kLeft).isApprox(FootPose_T(fresh, Side::kLeft), 0.0));
-  EXPECT_FALSE(data.inertia_valid);
+  EXPECT_FALSE(data.inertia_valid());
 }
 
 TEST(KinematicsTest, ComAndFeetMatchMujocoAtAnyBasePose) {
