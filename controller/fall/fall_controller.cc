@@ -70,7 +70,7 @@ struct FallController::Impl {
     FallPredictorInput in;
     in.p_W_com = state.p_W_com;
     in.v_W_com = state.v_W_com;
-    UpdateKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);
+    EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);
     in.I_W_com = RotateInertia(state.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
     in.mass_kg = state.total_mass_kg;
     in.p_W_origin = p_W_com_rest.head<2>();
@@ -87,7 +87,7 @@ struct FallController::Impl {
     in.default_prediction = predictor.Predict(in.current, in.predictor);
     in.target_heading_deg = config.target_heading_deg;
     in.objects = &objects;
-    UpdateKinematics(*model, data, state.q_rad);
+    EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);  // the planner's input
     plan = planner.Plan(config.support_action, in, data);
     status.action_used = plan.action;
     status.default_heading_deg = in.default_prediction.heading_deg;
