@@ -18,18 +18,12 @@ namespace safefall {
 namespace {
 
 const std::string& kNao = testing::kNaoModelPath;
-using testing::StandingInputs;
 
 TEST(FallController, StaysBalancingWhileStandingUndisturbed) {
-  std::string error;
-  auto c = FallController::Create(kNao, &error);
-  ASSERT_TRUE(c) << error;
-  auto model = RobotModel::Load(kNao);
-  ASSERT_TRUE(model);
   SensorFrame s;
   GroundTruth t;
-  StandingInputs(*model.model, s, t);
-  c->Reset(s, &t, s.q_rad);
+  auto c = testing::StandingController(s, t);
+  ASSERT_TRUE(c);
   JointCommand cmd;
   for (int i = 0; i < 500; ++i) {
     s.time_s = 0.001 * i;
@@ -45,14 +39,10 @@ TEST(FallController, StaysBalancingWhileStandingUndisturbed) {
 }
 
 TEST(FallController, LeanBeyondTheThresholdTriggersAndPredicts) {
-  std::string error;
-  auto c = FallController::Create(kNao, &error);
-  auto model = RobotModel::Load(kNao);
-  ASSERT_TRUE(c && model);
   SensorFrame s;
   GroundTruth t;
-  StandingInputs(*model.model, s, t);
-  c->Reset(s, &t, s.q_rad);
+  auto c = testing::StandingController(s, t);
+  ASSERT_TRUE(c);
   JointCommand cmd;
   // Tilt the torso (kinematic fake, no physics) past the lean threshold.
   for (int i = 1; i < 400 && c->status().phase == FallPhase::kBalancing; ++i) {

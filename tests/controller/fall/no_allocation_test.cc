@@ -1,10 +1,10 @@
 // Proof that FallController::Update never touches the heap per tick (issue 7, STYLE 9): this test
 // binary (fall_tests) replaces the global operator new/delete and interposes malloc/calloc/
-// realloc/aligned allocation (glibc __libc_* entry points, so MuJoCo's C allocations inside the
-// solver's mj_kinematics would be seen too) with counting forwarders. Counted: N ticks of a
-// standing robot (balancing: estimate + detect), and the ticks of the acting phase of a lift +
-// inertia-shaping fall (swing-leg IK + J_I shaping) on a kinematic fake tilt (no physics), and the
-// one trigger tick (prediction and planning, no avoid-objects).
+// realloc/aligned allocation (glibc __libc_* entry points, so MuJoCo's C allocations would be
+// seen too: the positive control counts those of FallController::Create) with counting forwarders.
+// Counted: N ticks of a standing robot (balancing: estimate + detect), and the ticks of the acting
+// phase of a lift + inertia-shaping fall (swing-leg IK + J_I shaping) on a kinematic fake tilt (no
+// physics), and the one trigger tick (prediction and planning, no avoid-objects).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -23,7 +23,6 @@ namespace safefall {
 namespace {
 
 const std::string& kNao = testing::kNaoModelPath;
-using testing::StandingInputs;
 
 using testing::CountingScope;
 
@@ -51,15 +50,10 @@ TEST(FallControllerNoAllocation, CounterSeesNewAndMalloc) {  // the hooks are li
 }
 
 TEST(FallControllerNoAllocation, StandingTicksDoNotAllocate) {
-  std::string error;
-  auto c = FallController::Create(kNao, &error);
-  ASSERT_TRUE(c) << error;
-  auto model = RobotModel::Load(kNao);
-  ASSERT_TRUE(model);
   SensorFrame s;
   GroundTruth t;
-  StandingInputs(*model.model, s, t);
-  c->Reset(s, &t, s.q_rad);
+  auto c = testing::StandingController(s, t);
+  ASSERT_TRUE(c);
   JointCommand cmd;
   constexpr int kTicks = 1000;
   long allocations = 0;
@@ -88,20 +82,14 @@ TEST(FallControllerNoAllocation, StandingTicksDoNotAllocate) {
 }
 
 TEST(FallControllerNoAllocation, ActingTicksOfLiftWithInertiaShapingDoNotAllocate) {
-  std::string error;
-  auto c = FallController::Create(kNao, &error);
-  ASSERT_TRUE(c) << error;
   FallControllerConfig config;
   config.support_action = SupportAction::kLiftRight;
   config.inertia_shaping = true;
   config.target_heading_deg = 90.0;
-  c->SetConfig(config);
-  auto model = RobotModel::Load(kNao);
-  ASSERT_TRUE(model);
   SensorFrame s;
   GroundTruth t;
-  StandingInputs(*model.model, s, t);
-  c->Reset(s, &t, s.q_rad);
+  auto c = testing::StandingController(s, t, config);
+  ASSERT_TRUE(c);
   JointCommand cmd;
   // Tilt the torso (kinematic fake, no physics) forward past the lean threshold, then on.
   long acting_allocations = 0, acting_ticks = 0, trigger_allocations = 0;
