@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -87,5 +88,18 @@ class CountingScope {
   ~CountingScope() { ::g_counting = false; }
   long Count() const { return ::g_allocations.load(); }
 };
+
+// The hooks' positive control: allocations counted for one `new` of a vector (object + buffer)
+// and one malloc (called through a volatile pointer so that it cannot be elided). At least 3.
+inline long CountProbeAllocations() {
+  CountingScope scope;
+  auto* v = new std::vector<int>(100);
+  void* (*volatile alloc)(std::size_t) = &std::malloc;
+  void* p = alloc(64);
+  const long seen = scope.Count();
+  std::free(p);
+  delete v;
+  return seen;
+}
 
 }  // namespace safefall::testing

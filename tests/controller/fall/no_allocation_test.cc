@@ -27,17 +27,7 @@ const std::string& kNao = testing::kNaoModelPath;
 using testing::CountingScope;
 
 TEST(FallControllerNoAllocation, CounterSeesNewAndMalloc) {  // the hooks are live: can fail
-  long seen = 0;
-  {
-    CountingScope scope;
-    auto* v = new std::vector<int>(100);
-    void* (*volatile alloc)(std::size_t) = &std::malloc;
-    void* p = alloc(64);
-    seen = scope.Count();
-    std::free(p);
-    delete v;
-  }
-  EXPECT_GE(seen, 3);  // the vector object, its buffer, the malloc
+  EXPECT_GE(testing::CountProbeAllocations(), 3);  // the vector object, its buffer, the malloc
   std::string error;
   long creating = 0;
   {

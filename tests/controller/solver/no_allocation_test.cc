@@ -27,25 +27,15 @@ namespace {
 using safefall::testing::CountingScope;
 
 TEST(SolverNoAllocationTest, CounterSeesNewAndMalloc) {  // the hooks are live: this test can fail
-  long seen = 0;
-  {
-    CountingScope scope;
-    std::vector<int>* v = new std::vector<int>(100);
-    void* (*volatile alloc)(std::size_t) = &std::malloc;
-    void* p = alloc(64);
-    seen = scope.Count();
-    std::free(p);
-    delete v;
-  }
-  EXPECT_GE(seen, 3);  // the vector object, its buffer, the malloc
-  // MuJoCo's own C allocations (mj_makeData → mju_malloc) are seen as well.
-  auto model = testing::LoadOrFail(RobotModel::Load(testing::NaoModelPath()));
-  ASSERT_TRUE(model);
+  EXPECT_GE(testing::CountProbeAllocations(), 3);  // the vector object, its buffer, the malloc
+  // MuJoCo's own C allocations (mj_loadXML → mju_malloc) are seen as well. (SolverData no
+  // longer holds an mjData; the model compile in RobotModel::Load is MuJoCo's allocation.)
   long mujoco = 0;
   {
     CountingScope scope;
-    const SolverData data(*model);
+    auto model = testing::LoadOrFail(RobotModel::Load(testing::NaoModelPath()));
     mujoco = scope.Count();
+    ASSERT_TRUE(model);
   }
   EXPECT_GE(mujoco, 1);
 }
