@@ -19,6 +19,12 @@ find_package(benchmark QUIET)
 
 # Warnings as errors on our own code only (applied per target below).
 set(SAFEFALL_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+# ccache, where installed, makes rebuilds and further checkouts cheap (no object file holds an
+# absolute path of the checkout: see server/common/build_paths.h).
+find_program(SAFEFALL_CCACHE ccache)
+if(SAFEFALL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${SAFEFALL_CCACHE}")
+endif()
 set(SAFEFALL_MODEL_DIR "${CMAKE_SOURCE_DIR}/models/nao")
 set(SAFEFALL_WEB_DIR "${CMAKE_SOURCE_DIR}/web")
 
@@ -38,9 +44,7 @@ function(safefall_library name)
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${SAFEFALL_WARNINGS})
   target_link_libraries(${name} PUBLIC ${ARG_LIBS})
-  target_compile_definitions(${name} PUBLIC
-    SAFEFALL_MODEL_DIR="${SAFEFALL_MODEL_DIR}" SAFEFALL_WEB_DIR="${SAFEFALL_WEB_DIR}"
-    SAFEFALL_VERSION="${PROJECT_VERSION}")
+  target_compile_definitions(${name} PUBLIC SAFEFALL_VERSION="${PROJECT_VERSION}")
 endfunction()
 
 # Layers (DESIGN §5, STYLE 14). controller/ never links Beast.
@@ -54,8 +58,13 @@ safefall_library(safefall_controller DIRS controller controller/estimation contr
 foreach(lib safefall_solver safefall_controller)
   target_compile_options(${lib} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3 -Wno-restrict>)
 endforeach()
+# The checkout's data paths, in one generated file (server/common/build_paths.h).
+configure_file("${CMAKE_SOURCE_DIR}/server/common/build_paths.cc.in"
+  "${CMAKE_BINARY_DIR}/generated/build_paths.cc" @ONLY)
+add_library(safefall_paths STATIC "${CMAKE_BINARY_DIR}/generated/build_paths.cc")
+target_include_directories(safefall_paths PUBLIC ${CMAKE_SOURCE_DIR})
 safefall_library(safefall_sim DIRS server/sim
-  LIBS safefall_controller nlohmann_json::nlohmann_json Threads::Threads)
+  LIBS safefall_controller safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
 safefall_library(safefall_session DIRS server/session
   LIBS safefall_sim)
 safefall_library(safefall_api DIRS server/api

@@ -20,6 +20,7 @@
 
 #include "controller/fall/fall_controller.h"
 #include "server/api/json_codec.h"
+#include "server/common/build_paths.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/sim_robot.h"
 #include "server/sim/simulation.h"
@@ -33,7 +34,7 @@ constexpr double kForce_N = 20.0, kDuration_s = 0.3, kHorizon_s = 1.2;
 std::shared_ptr<const SceneModel> Scene() {
   static std::shared_ptr<const SceneModel> scene = [] {
     std::string error;
-    auto s = LoadSceneModel(SAFEFALL_MODEL_DIR, {}, &error);
+    auto s = LoadSceneModel(DefaultModelDir(), {}, &error);
     if (!s) {
       std::cerr << error << '\n';
       std::exit(1);
@@ -243,7 +244,7 @@ void ControllerTick(benchmark::State& state, bool with_truth) {
   world.ResetToKeyframe(world.scene().KeyframeOf("stand"));
   SimRobot robot(world, Profile::Ideal(), 1);
   std::string error;
-  auto controller = FallController::Create(SAFEFALL_MODEL_DIR "/nao.xml", &error);
+  auto controller = FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error);
   if (!controller) std::abort();
   SensorFrame sensors;
   GroundTruth truth;

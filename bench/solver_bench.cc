@@ -12,13 +12,14 @@
 #include "controller/solver/inverse_kinematics.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
+#include "server/common/build_paths.h"
 
 namespace safefall {
 namespace {
 
 const RobotModel& Model() {
   static const std::shared_ptr<const RobotModel> model = [] {
-    RobotModelLoad load = RobotModel::Load(SAFEFALL_MODEL_DIR "/nao.xml");
+    RobotModelLoad load = RobotModel::Load(std::string(DefaultModelDir()) + "/nao.xml");
     if (!load) {
       std::cerr << load.error << "\n";
       std::exit(1);

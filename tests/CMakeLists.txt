@@ -1,5 +1,13 @@
 include(GoogleTest)
 
+# Test data and binary paths in one generated file (support/test_paths.h).
+set(SAFEFALL_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+configure_file(support/test_paths.cc.in "${CMAKE_BINARY_DIR}/generated/test_paths.cc.in" @ONLY)
+file(GENERATE OUTPUT "${CMAKE_BINARY_DIR}/generated/test_paths.cc"
+  INPUT "${CMAKE_BINARY_DIR}/generated/test_paths.cc.in")
+add_library(safefall_test_paths STATIC "${CMAKE_BINARY_DIR}/generated/test_paths.cc")
+target_include_directories(safefall_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # safefall_test_dir(<name> DIR <dir> LIBS <lib>...): one GoogleTest executable from every
 # *_test.cc in tests/<dir>, each test registered with CTest. Skipped while the dir is empty.
 function(safefall_test_dir name)
@@ -12,10 +20,8 @@ function(safefall_test_dir name)
   add_executable(${name} ${srcs} ${support})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${SAFEFALL_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    SAFEFALL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    SAFEFALL_BINARY="$<TARGET_FILE:safefall>")
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} safefall_paths safefall_test_paths
+    GTest::gtest GTest::gmock GTest::gtest_main)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()

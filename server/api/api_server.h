@@ -17,6 +17,7 @@
 #include <string>
 
 #include "server/api/api_service.h"
+#include "server/common/build_paths.h"
 
 namespace safefall {
 
@@ -24,7 +25,7 @@ struct ApiServerOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 8080;  // 0: any free port (read it back with port())
   std::string token;          // empty: no token; required for a non-loopback host
-  std::string web_root = SAFEFALL_WEB_DIR;
+  std::string web_root = DefaultWebDir();
   bool handle_signals = false;  // SIGINT/SIGTERM start the graceful shutdown (second: force)
 
   // Limits.

@@ -11,6 +11,7 @@
 #include "server/api/json_codec.h"
 #include "server/api/security.h"
 #include "server/app/commands.h"
+#include "server/common/build_paths.h"
 #include "server/session/live_session.h"
 #include "server/session/trial_runner.h"
 #include "server/session/trial_store.h"
@@ -67,7 +68,7 @@ int RunServeCommand(int argc, char** argv) {
   server_options.handle_signals = true;
   std::string backend = "sim";
   std::string profile_name = "ideal";
-  std::string model_dir = SAFEFALL_MODEL_DIR;
+  std::string model_dir = DefaultModelDir();
   std::string objects_text = kDefaultObjects;
   long max_trials = static_cast<long>(TrialStore::kDefaultCapacity);
   long trial_workers = 1;

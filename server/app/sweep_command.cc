@@ -16,6 +16,7 @@
 #include "server/app/cli_util.h"
 #include "server/app/commands.h"
 #include "server/app/fall_map.h"
+#include "server/common/build_paths.h"
 #include "server/sim/sweep.h"
 
 namespace safefall {
@@ -180,7 +181,7 @@ int RunSweepCommand(int argc, char** argv) {
   SweepSpec spec;
   spec.headings_deg.clear();
   for (int h = -180; h < 180; h += 45) spec.headings_deg.push_back(h);
-  std::string out_path = "sweep.jsonl", summary_path, map_path, model_dir = SAFEFALL_MODEL_DIR;
+  std::string out_path = "sweep.jsonl", summary_path, map_path, model_dir = DefaultModelDir();
   long threads = std::max(1u, std::thread::hardware_concurrency());
   long shard_index = 0, shard_count = 1;
   bool with_track = false, quiet = false, bad = false;

@@ -7,6 +7,7 @@
 #include "server/api/json_codec.h"
 #include "server/app/cli_util.h"
 #include "server/app/commands.h"
+#include "server/common/build_paths.h"
 #include "server/sim/simulation.h"
 
 namespace safefall {
@@ -33,7 +34,7 @@ constexpr const char* kUsage =
 }  // namespace
 
 int RunTrialCommand(int argc, char** argv) {
-  std::string json_text, file, model_dir = SAFEFALL_MODEL_DIR;
+  std::string json_text, file, model_dir = DefaultModelDir();
   bool pretty = false, summary = false, bad = false, have_json = false, have_file = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];

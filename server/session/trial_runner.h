@@ -15,13 +15,14 @@
 #include <thread>
 #include <vector>
 
+#include "server/common/build_paths.h"
 #include "server/session/trial_store.h"
 #include "server/sim/simulation.h"
 
 namespace safefall {
 
 struct TrialRunnerOptions {
-  std::string model_dir = SAFEFALL_MODEL_DIR;
+  std::string model_dir = DefaultModelDir();
   int worker_threads = 1;
   std::size_t max_pending = 8;  // queued + running; beyond it Submit refuses (conflict)
   std::string source = "api";   // TrialResult::source of the stored results

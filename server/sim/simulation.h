@@ -11,12 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "server/common/build_paths.h"
 #include "server/sim/sim_types.h"
 
 namespace safefall {
 
 struct SimulationOptions {
-  std::string model_dir = SAFEFALL_MODEL_DIR;  // holds scene.xml + nao.xml
+  std::string model_dir = DefaultModelDir();  // holds scene.xml + nao.xml
   Profile profile;
   FallControllerConfig controller;
   std::vector<ObjectSpec> objects;

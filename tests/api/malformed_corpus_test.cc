@@ -6,6 +6,7 @@
 
 #include "api_test_util.h"
 #include "server/api/json_codec.h"
+#include "support/test_paths.h"
 
 namespace safefall::testing {
 namespace {
@@ -36,7 +37,7 @@ std::string Base64Decode(const std::string& in) {
 
 std::vector<Case> LoadCorpus() {
   std::vector<Case> cases;
-  std::ifstream in(std::string(SAFEFALL_TEST_DATA_DIR) + "/malformed_requests.jsonl");
+  std::ifstream in(std::string(safefall::testing::TestDataDir()) + "/malformed_requests.jsonl");
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "server/api/json_codec.h"
+#include "server/common/build_paths.h"
 #include "server/sim/simulation.h"
 
 namespace safefall {
@@ -14,7 +15,7 @@ TEST(TrialReplayJson, FramesAndPredictedTimeAreEncoded) {
   request.push.duration_s = 0.3;
   TrialResult result;
   SimError error;
-  ASSERT_TRUE(RunTrial(request, SAFEFALL_MODEL_DIR, &result, &error)) << error.message;
+  ASSERT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   const nlohmann::json j = ToJson(result);
   ASSERT_TRUE(j["frames"].is_array());
   ASSERT_GE(j["frames"].size(), 5u);

@@ -12,6 +12,9 @@
 #include <sstream>
 #include <string>
 
+#include "server/common/build_paths.h"
+#include "support/test_paths.h"
+
 namespace {
 
 struct ExecResult {
@@ -20,7 +23,7 @@ struct ExecResult {
 };
 
 ExecResult Exec(const std::string& args) {
-  const std::string cmd = std::string(SAFEFALL_BINARY) + " " + args + " 2>&1";
+  const std::string cmd = std::string(safefall::testing::SafefallBinary()) + " " + args + " 2>&1";
   ExecResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -88,7 +91,7 @@ TEST(Cli, ModelThatFailsToLoadPrintsMujocosError) {
   const ScopedTempDir temp;
   const std::string dir = temp.str();
   // The robot loads (the controller's kinematics need it), the scene does not.
-  std::filesystem::copy_file(SAFEFALL_MODEL_DIR "/nao.xml", dir + "/nao.xml",
+  std::filesystem::copy_file(std::string(DefaultModelDir()) + "/nao.xml", dir + "/nao.xml",
                              std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir + "/scene.xml")
       << "<mujoco><worldbody><geom type=\"bogus\"/></worldbody></mujoco>";
@@ -103,7 +106,8 @@ TEST(Cli, ShardedSweepMergesToTheFullSweep) {
   const ScopedTempDir temp;
   const std::string dir = temp.str();
   const std::string common =
-      " --headings 0,90,180,-90 --forces 20 --quiet --threads 2 --model-dir " SAFEFALL_MODEL_DIR;
+      " --headings 0,90,180,-90 --forces 20 --quiet --threads 2 --model-dir " +
+      std::string(DefaultModelDir());
   for (const std::string& args :
        {" --out " + dir + "/full.jsonl", " --shard 0/2 --out " + dir + "/s0.jsonl",
         " --shard 1/2 --out " + dir + "/s1.jsonl"}) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "server/app/fall_map.h"
+#include "server/common/build_paths.h"
 #include "server/sim/simulation.h"
 
 namespace safefall {
@@ -71,7 +72,7 @@ TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {
   const auto items = PlanSweep(spec);
   auto run = [&](int threads) {
     std::vector<std::pair<int, double>> out;
-    RunSweep(items, SAFEFALL_MODEL_DIR, threads, [&](const SweepOutcome& o) {
+    RunSweep(items, DefaultModelDir(), threads, [&](const SweepOutcome& o) {
       ASSERT_TRUE(o.ok) << o.error;
       out.emplace_back(o.item.index, o.result.fall_heading_deg.value_or(1e9));
     });
@@ -84,7 +85,7 @@ TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {
   // A reused Simulation gives the same result as a fresh one.
   TrialResult fresh;
   SimError error;
-  ASSERT_TRUE(RunTrial(items[2].request, SAFEFALL_MODEL_DIR, &fresh, &error));
+  ASSERT_TRUE(RunTrial(items[2].request, DefaultModelDir(), &fresh, &error));
   EXPECT_EQ(fresh.fall_heading_deg.value_or(1e9), one[2].second);
 }
 

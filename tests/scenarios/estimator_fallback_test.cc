@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "controller/estimation/oracle_estimator.h"
+#include "server/common/build_paths.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/sim_robot.h"
 
@@ -13,7 +14,7 @@ namespace {
 
 TEST(EstimatorFallback, TracksTheCoMThroughAForwardFallAt30Hz) {
   std::string error;
-  auto scene = LoadSceneModel(SAFEFALL_MODEL_DIR, {}, &error);
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
   ASSERT_TRUE(scene) << error;
   MujocoWorld world(scene);
   world.ResetToKeyframe(scene->KeyframeOf("stand"));
@@ -22,7 +23,7 @@ TEST(EstimatorFallback, TracksTheCoMThroughAForwardFallAt30Hz) {
   Profile with_truth = hw;
   with_truth.ground_truth_pose = true;
   SimRobot robot(world, hw, 1), truth_reader(world, with_truth, 1);
-  auto load = RobotModel::Load(std::string(SAFEFALL_MODEL_DIR) + "/nao.xml");
+  auto load = RobotModel::Load(std::string(DefaultModelDir()) + "/nao.xml");
   ASSERT_TRUE(load) << load.error;
   OracleEstimator fallback(load.model), oracle(load.model);
   const mjData* d = world.data();

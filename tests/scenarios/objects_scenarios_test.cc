@@ -5,6 +5,7 @@
 #include <random>
 
 #include "controller/heading.h"
+#include "server/common/build_paths.h"
 #include "tests/scenarios/scenario_util.h"
 
 namespace safefall {
@@ -72,7 +73,7 @@ TEST(Scenario, RandomPushesTriggerIfAndOnlyIfTheRobotFalls) {
     req.push.duration_s = duration(rng);
     TrialResult r;
     SimError e;
-    ASSERT_TRUE(RunTrial(req, SAFEFALL_MODEL_DIR, &r, &e)) << e.message;
+    ASSERT_TRUE(RunTrial(req, DefaultModelDir(), &r, &e)) << e.message;
     EXPECT_EQ(r.trigger_time_s.has_value(), r.fell)
         << req.push.heading_deg << "° " << req.push.force_N << " N " << req.push.duration_s << " s";
     (r.fell ? fell : survived)++;

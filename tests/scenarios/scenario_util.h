@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "server/common/build_paths.h"
 #include "server/sim/simulation.h"
 #include "tests/scenarios/trial_json.h"
 
@@ -16,7 +17,7 @@ namespace safefall {
 inline TrialResult RunScenario(const TrialRequest& request, const std::string& label) {
   TrialResult result;
   SimError error;
-  EXPECT_TRUE(RunTrial(request, SAFEFALL_MODEL_DIR, &result, &error)) << error.message;
+  EXPECT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   if (const char* dir = std::getenv("SAFEFALL_TRIAL_DUMP_DIR")) {
     std::ofstream(std::string(dir) + "/" + label + ".json") << TrialToJson(result, label).dump();
   }
@@ -42,7 +43,7 @@ inline double SmallestToppling_N(const std::string& pose, double heading_deg, do
     const double mid = 0.5 * (lo_N + hi_N);
     TrialResult r;
     SimError e;
-    if (!RunTrial(SteadyPush(pose, heading_deg, mid), SAFEFALL_MODEL_DIR, &r, &e)) return hi_N;
+    if (!RunTrial(SteadyPush(pose, heading_deg, mid), DefaultModelDir(), &r, &e)) return hi_N;
     (r.fell ? hi_N : lo_N) = mid;
   }
   return hi_N;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "server/common/build_paths.h"
 #include "server/sim/mujoco_world.h"
 #include "tests/support/robot_interface_contract.h"
 
@@ -16,7 +17,7 @@ struct SimBackendState {
 
 testing::ContractBackend MakeBackend(const Profile& profile, const std::string& name) {
   std::string error;
-  auto scene = LoadSceneModel(SAFEFALL_MODEL_DIR, {}, &error);
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
   EXPECT_TRUE(scene) << error;
   auto state = std::make_shared<SimBackendState>();
   state->world = std::make_unique<MujocoWorld>(scene);

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "controller/heading.h"
+#include "server/common/build_paths.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/simulation.h"
 
@@ -16,7 +17,7 @@ namespace {
 TrialResult RunOrFail(const TrialRequest& request) {
   TrialResult result;
   SimError error;
-  EXPECT_TRUE(RunTrial(request, SAFEFALL_MODEL_DIR, &result, &error)) << error.message;
+  EXPECT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   return result;
 }
 
@@ -100,7 +101,7 @@ TEST(Trial, UnknownPoseIsRejected) {
   req.pose = "handstand";
   TrialResult result;
   SimError error;
-  EXPECT_FALSE(RunTrial(req, SAFEFALL_MODEL_DIR, &result, &error));
+  EXPECT_FALSE(RunTrial(req, DefaultModelDir(), &result, &error));
   EXPECT_EQ(error.field, "pose");
 }
 
@@ -109,7 +110,7 @@ TEST(Trial, UnknownBodyIsRejected) {
   req.push.body = "tail";
   TrialResult result;
   SimError error;
-  EXPECT_FALSE(RunTrial(req, SAFEFALL_MODEL_DIR, &result, &error));
+  EXPECT_FALSE(RunTrial(req, DefaultModelDir(), &result, &error));
   EXPECT_EQ(error.code, "not_found");
 }
 
@@ -122,7 +123,7 @@ TEST(Trial, MissingModelReportsMujocoError) {
 
 TEST(Simulation, DivergenceIsDetectedAndReset) {
   std::string error;
-  auto scene = LoadSceneModel(SAFEFALL_MODEL_DIR, {}, &error);
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
   ASSERT_TRUE(scene) << error;
   MujocoWorld world(scene);
   world.ResetToKeyframe(scene->KeyframeOf("stand"));

@@ -6,6 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "server/common/build_paths.h"
+
 namespace safefall::testing {
 namespace {
 
@@ -26,7 +28,7 @@ MjModelPtr CheckLoaded(mjModel* model, const char* error, const std::string& wha
 
 }  // namespace
 
-std::string NaoScenePath() { return SAFEFALL_MODEL_DIR "/scene.xml"; }
+std::string NaoScenePath() { return std::string(DefaultModelDir()) + "/scene.xml"; }
 
 MjModelPtr LoadModelOrDie(const std::string& path) {
   std::array<char, kErrorSize> error{};

@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include "server/common/build_paths.h"
+
 namespace safefall {
 namespace {
 
 TEST(OracleEstimator, StandingFromTruthAndFromImuAgree) {
-  auto load = RobotModel::Load(std::string(SAFEFALL_MODEL_DIR) + "/nao.xml");
+  auto load = RobotModel::Load(std::string(DefaultModelDir()) + "/nao.xml");
   ASSERT_TRUE(load) << load.error;
   const RobotModel& m = *load.model;
   SensorFrame s;

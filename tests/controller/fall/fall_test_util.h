@@ -10,10 +10,11 @@
 #include "controller/fall/fall_controller.h"
 #include "controller/robot_interface.h"
 #include "controller/solver/robot_model.h"
+#include "server/common/build_paths.h"
 
 namespace safefall::testing {
 
-inline const std::string kNaoModelPath = std::string(SAFEFALL_MODEL_DIR) + "/nao.xml";
+inline const std::string kNaoModelPath = std::string(DefaultModelDir()) + "/nao.xml";
 
 // Standing keyframe as sensors + truth (FSRs evenly loaded).
 inline void StandingInputs(const RobotModel& model, SensorFrame& s, GroundTruth& t) {

@@ -13,6 +13,7 @@
 #include "controller/robot_interface.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
+#include "server/common/build_paths.h"
 
 namespace safefall::testing {
 
@@ -126,7 +127,7 @@ inline std::string MiniNaoXml(bool with_coupling_equality = true) {
   return xml;
 }
 
-inline std::string NaoModelPath() { return SAFEFALL_MODEL_DIR "/nao.xml"; }
+inline std::string NaoModelPath() { return std::string(DefaultModelDir()) + "/nao.xml"; }
 
 // Loads a model or fails the test (ASSERT in the caller: check the pointer).
 inline std::shared_ptr<const RobotModel> LoadOrFail(const RobotModelLoad& load) {
