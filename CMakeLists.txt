@@ -47,7 +47,7 @@ function(safefall_library name)
   target_compile_definitions(${name} PUBLIC SAFEFALL_VERSION="${PROJECT_VERSION}")
 endfunction()
 
-# Layers (DESIGN §5, STYLE 14). controller/ never links Beast.
+# Layers (docs/architecture.md *Layers*). controller/ never links Beast.
 safefall_library(safefall_solver DIRS controller/solver
   LIBS mujoco::mujoco Eigen3::Eigen)
 safefall_library(safefall_controller DIRS controller controller/estimation controller/fall

@@ -1,8 +1,8 @@
 // NAO H25 V4/V5 no-load joint speeds (rad/s), the one table both the controller (reachable
-// step zone, IK rate limits) and every backend (command clamping) use. Derived in NAO_FACTS §6.2
-// from the motor no-load speeds and gear ratios (rUNSWift bodyV5.cpp motor map):
-// type 1 A (ratio 201.3, 8300 rpm) 4.32; type 1 B (130.85) 6.64; type 3 A (150.27, 10700 rpm)
-// 7.46; type 3 B (173.22) 6.47; type 2 A (50.61, 8400 rpm) 17.38.
+// step zone, IK rate limits) and every backend (command clamping) use. Derived
+// (models/nao/SOURCES.md *Actuators*) from the motor no-load speeds and gear ratios (rUNSWift
+// bodyV5.cpp motor map): type 1 A (ratio 201.3, 8300 rpm) 4.32; type 1 B (130.85) 6.64; type 3 A
+// (150.27, 10700 rpm) 7.46; type 3 B (173.22) 6.47; type 2 A (50.61, 8400 rpm) 17.38.
 #pragma once
 
 #include "controller/robot_interface.h"

@@ -1,6 +1,6 @@
 // The paper's Table I as a switch: what the controller can know and do on a backend.
 // `ideal` is the paper's simulation, `nao_hardware` its experiment. Plain config struct;
-// every backend honours it (DESIGN §3).
+// every backend honours it (docs/architecture.md *Profiles*).
 #pragma once
 
 #include <string>
@@ -14,7 +14,7 @@ struct Profile {
   bool joint_velocities = true;        // ideal: exact q̇; hardware: angles only
   bool ground_truth_pose = true;       // ideal: exact body pose; hardware: estimated (Eq. 10–13)
   bool has_yaw = true;                 // hardware: only with the extra IMU (paper Fig. 5)
-  double joint_angle_noise_rad = 0.0;  // encoder noise (12-bit: 0.1°, NAO_FACTS §6.1)
+  double joint_angle_noise_rad = 0.0;  // encoder noise (12-bit: 0.1°, models/nao/SOURCES.md)
   double imu_angle_noise_rad = 0.0;    // roll/pitch noise of the on-board filter
   double yaw_drift_rad_s = 0.0;        // drift of the extra IMU's yaw
   double fsr_noise_N = 0.0;
@@ -34,7 +34,7 @@ inline Profile Profile::NaoHardware() {
   Profile p;
   p.name = "nao_hardware";
   p.control_period_s = 0.033;  // ≈ 30 Hz (paper Table I), a whole number of 1 ms physics steps
-  p.command_latency_s = 0.02;  // ALMotion runs at 50 Hz (NAO_FACTS §5.2): ≈ one cycle late
+  p.command_latency_s = 0.02;  // ALMotion runs at 50 Hz (models/nao/SOURCES.md): ≈ one cycle late
   p.joint_velocities = false;
   p.ground_truth_pose = false;
   p.has_yaw = true;

@@ -17,7 +17,7 @@ namespace safefall {
 
 // The NAO H25's hinge joints (hands omitted: their mass is lumped into the wrists as in the
 // ros-naoqi URDF). RHipYawPitch is a measured joint but not a motor: it is coupled to
-// LHipYawPitch (one motor, NAO_FACTS §1.3) and commands for it are ignored.
+// LHipYawPitch (one motor, models/nao/SOURCES.md *Kinematics*) and commands for it are ignored.
 enum JointId : int {
   kHeadYaw,
   kHeadPitch,
@@ -52,7 +52,7 @@ inline constexpr std::array<std::string_view, kNumJoints> kJointNames = {
     "LAnkleRoll", "RHipYawPitch",   "RHipRoll",       "RHipPitch",     "RKneePitch", "RAnklePitch",
     "RAnkleRoll", "RShoulderPitch", "RShoulderRoll",  "RElbowYaw",     "RElbowRoll", "RWristYaw"};
 
-// The 8 foot force-sensitive resistors, NAOqi order (NAO_FACTS §3.2).
+// The 8 foot force-sensitive resistors, NAOqi order (models/nao/SOURCES.md *Sensors*).
 enum FsrId : int {
   kLFsrFL,
   kLFsrFR,

@@ -3,7 +3,7 @@
 
 Usage: plot_tracks.py OUT.svg TITLE TRIAL.json [TRIAL.json ...]
 
-Each trial JSON is a trial result (API.md; `safefall trial --json ...` prints one, the scenario
+Each trial JSON is a trial result (docs/api.md; `safefall trial --json ...` prints one, the scenario
 tests write them to $SAFEFALL_TRIAL_DUMP_DIR). Drawn in the robot's frame as the paper does:
 forward (+x) up, the robot's right (-y) to the right. One curve per trial (CoM x, y), a circle at
 its end, the support polygon at the trigger, objects as circles. Pure standard library.

@@ -25,11 +25,10 @@ namespace safefall {
 struct OracleEstimatorConfig {
   BalanceConfig balance;
   // Fallback (no ground truth):
-  double flat_tolerance_m = 0.003;  // sole corners within this height: foot flat (C = centre)
-  double edge_tolerance_m = 0.003;  // two lowest corners within this: edge contact
-  double velocity_filter_tau_s = 0.02;
-  double anchor_switch_ratio = 1.5;  // the other foot must carry this × more to become anchor  //
-                                     // low-pass time constant of finite-difference rates
+  double flat_tolerance_m = 0.003;      // sole corners within this height: foot flat (C = centre)
+  double edge_tolerance_m = 0.003;      // two lowest corners within this: edge contact
+  double velocity_filter_tau_s = 0.02;  // low-pass time constant of finite-difference rates
+  double anchor_switch_ratio = 1.5;     // the other foot must carry this × more to become anchor
 };
 
 class OracleEstimator final : public Estimator {

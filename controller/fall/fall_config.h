@@ -1,4 +1,4 @@
-// Configuration and published status of the direction-changing fall controller (API.md
+// Configuration and published status of the direction-changing fall controller (docs/api.md
 // `/api/v1/controller` and the snapshot's `controller` block).
 #pragma once
 

@@ -1,5 +1,6 @@
 // FallDetector: decides that a fall is certain and switches the controller from balancing to
-// fall control (paper §V-B: "the lean angle ... is used to trigger"; FALL_CONTROL §1.2).
+// fall control (paper §V-B: "the lean angle ... is used to trigger"; capture-point criterion of
+// §II-A).
 //
 // Two criteria, either triggers:
 //   lean:          torso lean from vertical above trigger_lean_rad and still growing;

@@ -1,5 +1,5 @@
 // FallPredictor: where and when the robot will fall from its current state on a given support
-// polygon (paper §II-A; FALL_CONTROL §1.3, §2).
+// polygon (paper §II-A; docs/controller.md *Parts and parameters*).
 //
 // Pivot: the robot rotates about the leading edge or corner of the support polygon. With the
 // capture point ξ (the paper's reference point Q) outside the polygon, the pivot is the polygon's
@@ -73,7 +73,8 @@ class FallPredictor {
                  Eigen::Vector3d& p_W_com_out, Eigen::Vector3d& v_W_com_out) const;
 
   // Linearised (LIPM) time for the capture point to move `distance_m` further from the pivot:
-  // t = ln(D / |ξ − p|) / ω (FALL_CONTROL §1.3). Cheap bound used for quick checks.
+  // t = ln(D / |ξ − p|) / ω (linear inverted pendulum, ω = √(g/z)). Cheap bound used for quick
+  // checks.
   static double LipmTimeToDistance_s(double xi_offset_m, double distance_m, double omega_1_s);
 
  private:

@@ -1,5 +1,5 @@
 // InertiaShaper: whole-body motion toward a desired centroidal inertia chosen from the desired
-// fall direction (paper §II-C, Eq. 9; FALL_CONTROL §4.2, option A).
+// fall direction (paper §II-C, Eq. 9; docs/solver.md *J_I analytically*).
 //
 // Desired inertia: with f_d the desired fall direction and a_d = ẑ × f_d the rotation axis that
 // topples the robot toward f_d, the current I_G (world) expressed in the basis [a_d, f_d, ẑ] gets

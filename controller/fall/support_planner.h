@@ -1,4 +1,4 @@
-// SupportPlanner: the paper's support-area modification (§II-B; FALL_CONTROL §3): chooses among
+// SupportPlanner: the paper's support-area modification (§II-B; docs/controller.md): chooses among
 // none, lift left / lift right (not re-planted) and step left / step right, predicting each
 // candidate's fall heading from its new support polygon with the FallPredictor.
 //
@@ -11,7 +11,7 @@
 // propagated on the stance sole alone until landing, then the heading is predicted.
 //
 // Choice (`auto`): with target_heading_deg, the smallest |predicted − target|; with objects, the
-// largest weighted angular clearance S(φ) = min_j Δ(φ, [α_j⁻, α_j⁺]) / w_j (FALL_CONTROL §3.3),
+// largest weighted angular clearance S(φ) = min_j Δ(φ, [α_j⁻, α_j⁺]) / w_j (docs/controller.md),
 // "no action" kept when its clearance already exceeds safe_clearance_deg.
 //
 // Reads:   RobotState, RobotModel (soles, speed limits), SolverData (after UpdateKinematics at the
@@ -49,11 +49,12 @@ struct SupportPlannerConfig {
   double body_half_width_m = 0.10;   // widens each object's angular interval
   double fall_radius_m = 0.65;       // objects farther than this cannot be hit (≈ height)
   double safe_clearance_deg = 35.0;  // "no action" is good enough above this
+  // target mode: cost of a candidate predicted not to fall
   double not_falling_cost_deg = 45.0;
+  // objects mode: a step must beat the others by this
   double step_score_margin_deg = 25.0;
   // auto among lifts only: the step outcome is predicted too poorly so far (docs/controller.md).
-  bool auto_considers_steps = false;  // objects mode: a step must beat the others by this  //
-                                      // target mode: cost of a candidate predicted not to fall
+  bool auto_considers_steps = false;
 };
 
 struct SupportPlan {

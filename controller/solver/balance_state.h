@@ -1,4 +1,4 @@
-// The solver's one-call summary for the estimator, the controller and the snapshot (API.md
+// The solver's one-call summary for the estimator, the controller and the snapshot (docs/api.md
 // fields com, cop, capture_point, support_polygon): CoM position/velocity, CoP, capture point and
 // the support polygon, all in the world.
 //

@@ -45,8 +45,8 @@ InertiaJacobian ComputeInertiaJacobian(const RobotModel& model, const SolverData
     const bool on_stance_chain =
         (root == Root::kLeftFoot && model.JointMovesFoot(jid, Side::kLeft)) ||
         (root == Root::kRightFoot && model.JointMovesFoot(jid, Side::kRight));
-    // The moving part D (FALL_CONTROL §4.2): the subtree below the hinge, or — with the tree
-    // re-rooted at the stance foot — everything else, which turns the opposite way.
+    // The moving part D (docs/solver.md *J_I analytically*): the subtree below the hinge, or — with
+    // the tree re-rooted at the stance foot — everything else, which turns the opposite way.
     double M_D;
     Eigen::Vector3d h_D;
     Eigen::Matrix3d S_D;

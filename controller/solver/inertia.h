@@ -1,5 +1,5 @@
 // Centroidal composite-rigid-body (CRB) inertia and its Jacobian (paper §II-C, Eq. 9;
-// FALL_CONTROL §4.2).
+// docs/solver.md *J_I analytically*).
 //
 // Reads:   RobotModel, SolverData after UpdateKinematics (subtree masses and moments).
 // Writes:  only its outputs. No heap allocation.
@@ -34,7 +34,7 @@ Eigen::Matrix3d InertiaAboutPoint(const Eigen::Matrix3d& I_G, double mass_kg,
 // R I Rᵀ (e.g. R_W_torso to express I_T in the world).
 Eigen::Matrix3d RotateInertia(const Eigen::Matrix3d& R_B_A, const Eigen::Matrix3d& I_A);
 
-// Eq. 9: δÎ_G = J_I δθ, analytically (FALL_CONTROL §4.2 closed-form column per hinge), with
+// Eq. 9: δÎ_G = J_I δθ, analytically (docs/solver.md: closed-form column per hinge), with
 // `root` held fixed in space, expressed in the current torso axes. Columns: all 23 coordinates
 // (legs first, then arms, head); the shared column is the sum of both HipYawPitch hinges'.
 // Needs UpdateKinematics with KinematicsDetail::kFull (NaN otherwise).

@@ -28,7 +28,7 @@ struct BasePose {
 };
 
 // Which body stays fixed in space when a joint moves. kTorso: classic base-rooted kinematics.
-// kLeftFoot / kRightFoot: the tree re-rooted at the stance foot (FALL_CONTROL §4.2) — a hinge
+// kLeftFoot / kRightFoot: the tree re-rooted at the stance foot (docs/solver.md *Roots*) — a hinge
 // between the stance foot and the torso moves everything above it, the opposite way.
 enum class Root : int { kTorso, kLeftFoot, kRightFoot };
 inline constexpr Root RootAtFoot(Side stance) {

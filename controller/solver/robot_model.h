@@ -1,5 +1,6 @@
-// RobotModel: the immutable description of the robot that every solver algorithm reads
-// (STYLE 1, 15). Built once from the MJCF (models/nao/nao.xml); const afterwards.
+// RobotModel: the immutable description of the robot that every solver algorithm reads (the
+// Model half of the Model / Data split, docs/solver.md). Built once from the MJCF
+// (models/nao/nao.xml); const afterwards.
 //
 // Reads:   the MJCF file (or string) once, at Load(): the 24 hinges named as kJointNames, the
 //          torso body, the two foot (ankle-roll) bodies, the sole box geoms, the 8 FSR sites,
@@ -12,13 +13,15 @@
 // l_ankle / r_ankle body frame, origin on the ankle-roll axis, torso-aligned at zero pose).
 //
 // Independent joint coordinates ("coords"). The NAO has 24 hinges but 23 independent
-// coordinates: RHipYawPitch is driven by the LHipYawPitch motor (NAO_FACTS §1.3). The coupling is
-// described here, once, and used by the Jacobians, the IK and J_I alike. Coordinate order:
-//   [0, 6)   the 6-dof leg  : shared HipYawPitch, HipRoll, HipPitch, KneePitch, AnklePitch,
-//   AnkleRoll [6, 11)  the 5-dof leg  : HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll [11,
-//   16) left arm       : LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll, LWristYaw [16, 21)
-//   right arm      : RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll, RWristYaw [21, 23) head
-//   : HeadYaw, HeadPitch
+// coordinates: RHipYawPitch is driven by the LHipYawPitch motor (one motor for both hips,
+// models/nao/SOURCES.md *Kinematics*). The coupling is described here, once, and used by the
+// Jacobians, the IK and J_I alike. Coordinate order:
+//   [0, 6)    the 6-dof leg: shared HipYawPitch, HipRoll, HipPitch, KneePitch, AnklePitch,
+//             AnkleRoll
+//   [6, 11)   the 5-dof leg: HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll
+//   [11, 16)  left arm: LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll, LWristYaw
+//   [16, 21)  right arm: RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll, RWristYaw
+//   [21, 23)  head: HeadYaw, HeadPitch
 // so the first kNumLegCoords = 11 coordinates are the paper's θ = [θ_R; θ_L] (Eq. 3) when the
 // right leg is the 6-dof one (the default, as in the paper); either leg may be chosen.
 #pragma once
@@ -52,7 +55,8 @@ static_assert(kNumCoords == kNumJoints - 1, "one coupled joint");
 using LegVector = Eigen::Matrix<double, kNumLegCoords, 1>;  // (11 x 1) leg coordinates
 using CoordVector = Eigen::Matrix<double, kNumCoords, 1>;   // (23 x 1) all coordinates
 
-// q[slave] = multiplier · q[master]. The NAO's one hardware coupling (NAO_FACTS §1.3).
+// q[slave] = multiplier · q[master]. The NAO's one hardware coupling (models/nao/SOURCES.md
+// *Kinematics*).
 struct JointCoupling {
   JointId master = kLHipYawPitch;
   JointId slave = kRHipYawPitch;
@@ -102,7 +106,7 @@ struct KinematicBody {
 };
 
 // NAO V5 no-load joint speeds [rad/s]: the table of controller/joint_speed_limits.h
-// (NAO_FACTS §6.2), which the backends use to clamp commands too.
+// (models/nao/SOURCES.md *Actuators*), which the backends use to clamp commands too.
 JointVector NaoV5NoLoadSpeeds_rad_s();
 
 struct RobotModelConfig {
@@ -132,7 +136,7 @@ class RobotModel {
   // that lacks a named element or has it in the wrong place.
   [[nodiscard]] static RobotModelLoad Load(const std::string& mjcf_path,
                                            const RobotModelConfig& config = {});
-  // Same from an MJCF string (tests use small inline models, STYLE 13).
+  // Same from an MJCF string (tests use small inline models).
   [[nodiscard]] static RobotModelLoad LoadFromString(std::string_view mjcf_xml,
                                                      const RobotModelConfig& config = {});
 

@@ -1,9 +1,9 @@
-// SolverData: the preallocated per-tick scratch of the solver (STYLE 1, 9), the Data half of
-// the Model/Data split. Created once per RobotModel (allocates here, never afterwards); every
+// SolverData: the preallocated per-tick scratch of the solver (no heap use per tick), the Data half
+// of the Model/Data split. Created once per RobotModel (allocates here, never afterwards); every
 // algorithm takes (const RobotModel&, SolverData&, inputs).
 //
 // Reads:   nothing by itself. Written by UpdateKinematics (kinematics.h), read by every other
-//          solver function. It never sees the world's physics data (DESIGN §2).
+//          solver function. It never sees the world's physics data (docs/architecture.md *Layers*).
 //
 // All fields are in the torso frame T (the kinematics are computed with the torso at the origin
 // with identity orientation); world quantities are obtained by the rigid transform of a
@@ -50,7 +50,7 @@ class SolverData {
                                             Eigen::Isometry3d::Identity()};
 
   // Whole body: total mass [kg], CoM in T [m], centroidal CRB inertia about the CoM in T
-  // [kg·m²] (Eq. 9's I, FALL_CONTROL §4.2). The inertias (I_T_com, subtree_inertia_T) are
+  // [kg·m²] (Eq. 9's I, docs/solver.md). The inertias (I_T_com, subtree_inertia_T) are
   // computed only by UpdateKinematics(…, KinematicsDetail::kFull): inertia_valid() says so, and
   // I_T_com is NaN otherwise.
   bool inertia_valid() const { return valid && detail == KinematicsDetail::kFull; }
@@ -61,7 +61,7 @@ class SolverData {
   // Per MuJoCo body (size nbody; body 0 = world, unused): subtree mass [kg], subtree first
   // moment Σ m p [kg·m] and subtree second moment about the torso origin
   // Σ (R Ī Rᵀ + m(|p|²E − p pᵀ)) [kg·m²], all in T. The "moving part" of a hinge is a subtree
-  // or its complement (J_I and the CoM Jacobian re-rooting, FALL_CONTROL §4.2).
+  // or its complement (J_I and the CoM Jacobian re-rooting, docs/solver.md *Roots*).
   std::vector<double> subtree_mass_kg;
   std::vector<Eigen::Vector3d> subtree_moment_T;
   std::vector<Eigen::Matrix3d> subtree_inertia_T;

@@ -1,5 +1,5 @@
 // Support quantities: centre of pressure from the FSRs, capture point, the support polygon of
-// the loaded soles (paper §II-A, §IV-B; FALL_CONTROL §1.2).
+// the loaded soles (paper §II-A, §IV-B).
 //
 // Reads:   RobotModel (FSR positions and sole rectangles in the ankle frames), SolverData (foot
 //          poses after UpdateKinematics), a BasePose, FSR forces [N] (SensorFrame::fsr_N order).

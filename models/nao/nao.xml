@@ -4,7 +4,7 @@
 
   Layout: ros-naoqi V50 URDF link frames (identity orientation at zero pose, origin on the joint),
   bodies named like the URDF links, joints named like NAOqi. Angles in radians, SI units.
-  Inertias are about the CoM (URDF values, not Aldebaran's I_o; NAO_FACTS 2.1).
+  Inertias are about the CoM (URDF values, not Aldebaran's I_o; SOURCES.md *Mass properties*).
   Sole plane: FootHeight 45.19 mm below the ankle-roll axis.
 -->
 <mujoco model="nao_h25_v5">

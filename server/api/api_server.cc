@@ -102,7 +102,7 @@ void ApiServer::Impl::OnAccept(beast::error_code ec, tcp::socket socket) {
   if (shutting_down || !acceptor.is_open()) return;
   if (!ec) {
     beast::error_code ignored;
-    socket.set_option(tcp::no_delay(true), ignored);  // SERVER_PATTERNS §4.2.8
+    socket.set_option(tcp::no_delay(true), ignored);  // small frames leave at once (no Nagle delay)
     if (options.socket_send_buffer_bytes > 0) {
       socket.set_option(net::socket_base::send_buffer_size(options.socket_send_buffer_bytes),
                         ignored);

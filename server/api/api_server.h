@@ -1,4 +1,4 @@
-// The HTTP + WebSocket server (API.md) on Boost.Beast 1.74: one port, one I/O thread (the one
+// The HTTP + WebSocket server (docs/api.md) on Boost.Beast 1.74: one port, one I/O thread (the one
 // that calls Run()), a strand per connection. HTTP routes and static files in HttpSession,
 // the state/event stream and ops in WsSession; both call ApiService.
 //

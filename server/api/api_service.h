@@ -1,5 +1,5 @@
 // The API's operations, independent of the transport: the HTTP routes and the WebSocket ops
-// both call these (API.md: the ops take "the same fields as the HTTP body of the same name").
+// both call these (docs/api.md: the ops take "the same fields as the HTTP body of the same name").
 // Reads validate with json_codec; mutations go through the LiveSession mailbox or the
 // TrialRunner, so they never block the calling (I/O) thread.
 //

@@ -1,4 +1,4 @@
-// JSON ⇄ plain structs for the API (API.md): strict parsing and validation of every request
+// JSON ⇄ plain structs for the API (docs/api.md): strict parsing and validation of every request
 // body, and the encoders of every response. Pure nlohmann_json, no networking; used by the HTTP
 // and WebSocket server (server/api), the CLI (`safefall trial`) and the tests.
 //
@@ -14,8 +14,8 @@
 // "objects[2].radius_m"; messages name the same path, e.g. "push.force_N must be a finite number
 // in [0, 500]".
 //
-// Headings (`heading_deg`, `target_heading_deg`) must lie in [-180, 180] (API headings, DESIGN
-// §4); they are stored as given (±180 both mean "backward").
+// Headings (`heading_deg`, `target_heading_deg`) must lie in [-180, 180] (API headings,
+// docs/architecture.md *Conventions*); they are stored as given (±180 both mean "backward").
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -30,7 +30,7 @@
 
 namespace safefall {
 
-// The API's error (API.md *Errors*): code is one of bad_request, not_found,
+// The API's error (docs/api.md *Errors*): code is one of bad_request, not_found,
 // method_not_allowed, conflict, payload_too_large, unauthorized, backend_unavailable (and the
 // extension forbidden for a rejected Origin).
 using ApiError = SimError;
@@ -140,11 +140,11 @@ struct WsRequest {
 
 // ---- Encoding ----------------------------------------------------------------------------
 
-// API.md *Snapshot* plus extensions: controller.{enabled, action_used, default_heading_deg,
+// docs/api.md *Snapshot* plus extensions: controller.{enabled, action_used, default_heading_deg,
 // trigger_time_s, trigger_lean_deg}, push.p_W_application, objects.
 nlohmann::json ToJson(const Snapshot& snapshot);
-// API.md *Trial result* plus extensions: diverged, fall_end_time_s, `track` (per-sample t, cop,
-// capture_point, support_polygon, lean_deg, parallel to com_track) and `request` (the echo).
+// docs/api.md *Trial result* plus extensions: diverged, fall_end_time_s, `track` (per-sample t,
+// cop, capture_point, support_polygon, lean_deg, parallel to com_track) and `request` (the echo).
 nlohmann::json ToJson(const TrialResult& result);
 // The trial without its tracks and request (for GET /api/v1/trials).
 nlohmann::json TrialSummaryToJson(const TrialResult& result);

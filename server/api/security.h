@@ -1,4 +1,4 @@
-// The server's security checks (API.md *Security defaults*), as pure functions so they can be
+// The server's security checks (docs/api.md *Security*), as pure functions so they can be
 // tested without sockets: loopback detection, the bind rule (a non-loopback bind needs a
 // token), constant-time token comparison, Bearer / ?token= extraction, and the Origin rule of
 // the WebSocket handshake and of mutating HTTP requests.

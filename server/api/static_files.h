@@ -1,5 +1,5 @@
-// Static files of the browser viewer, served from the web root only (API.md *Security
-// defaults*): percent-decoding, no path traversal (".." or "." segments, encoded or not,
+// Static files of the browser viewer, served from the web root only (docs/api.md
+// *Security*): percent-decoding, no path traversal (".." or "." segments, encoded or not,
 // backslashes, NUL, hidden ".name" segments, symlinks leaving the root), index.html for
 // directories, content types, and a validator (ETag) for `Cache-Control: no-cache` revalidation.
 #pragma once

@@ -46,7 +46,7 @@ void WsSession::Run(http::request<http::string_body> request) {
   websocket::stream_base::timeout timeout;
   timeout.handshake_timeout = Seconds(o.ws_handshake_timeout_s);
   timeout.idle_timeout = Seconds(o.ws_idle_timeout_s);
-  timeout.keep_alive_pings = true;  // 1.74: keep them on (SERVER_PATTERNS §4.3)
+  timeout.keep_alive_pings = true;  // Beast 1.74: pings keep idle clients alive
   ws_.set_option(timeout);
   ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
     res.set(http::field::server, "safefall/" SAFEFALL_VERSION);

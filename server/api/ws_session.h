@@ -1,4 +1,4 @@
-// Internal to server/api: one WebSocket connection at /api/v1/ws (API.md *WebSocket*).
+// Internal to server/api: one WebSocket connection at /api/v1/ws (docs/api.md *WebSocket*).
 //
 // Reads client ops (≤ ws_message_max_bytes, else Beast closes with 1009) and answers each with
 // an id'd reply; streams state frames at the subscribed rate through a latest-only slot (a slow

@@ -1,5 +1,5 @@
 // `safefall trial`: one headless push trial, request as in POST /api/v1/trials, result JSON on
-// stdout (API.md *Trial result*).
+// stdout (docs/api.md *Trial result*).
 #include <cstdio>
 #include <cstring>
 #include <string>

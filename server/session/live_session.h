@@ -1,6 +1,6 @@
-// The live simulation (DESIGN §2 *Threads*): one Simulation ticking on its own loop thread,
-// paced to wall clock × speed. Other threads talk to it only through a command mailbox (each
-// command gets exactly one reply) and read its state only as an immutable published Snapshot.
+// The live simulation (docs/architecture.md *Threads*): one Simulation ticking on its own loop
+// thread, paced to wall clock × speed. Other threads talk to it only through a command mailbox
+// (each command gets exactly one reply) and read its state only as an immutable published Snapshot.
 //
 // Reads: commands from any thread (Reset, Push, UpdateController, SetObjects, SetProfile,
 // Control). Writes: `std::shared_ptr<const Snapshot>` at publish_rate_hz (and right after every
@@ -35,7 +35,7 @@ namespace safefall {
 struct LiveSessionOptions {
   SimulationOptions sim;
   std::string backend = "sim";     // Snapshot::backend
-  double publish_rate_hz = 120.0;  // the maximum stream rate (API.md subscribe ≤ 120 Hz)
+  double publish_rate_hz = 120.0;  // the maximum stream rate (docs/api.md subscribe ≤ 120 Hz)
   double max_lag_s = 0.1;          // sim lag behind the wall-clock target before rebasing
   double rtf_window_s = 1.0;       // window of the real-time-factor measurement
   std::size_t max_mailbox = 256;   // queued commands; beyond it commands get "conflict"

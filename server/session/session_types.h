@@ -12,7 +12,7 @@
 
 namespace safefall {
 
-// POST /api/v1/sim (API.md): pause | resume | step | set_speed.
+// POST /api/v1/sim (docs/api.md): pause | resume | step | set_speed.
 struct SimCommand {
   enum class Action { kPause, kResume, kStep, kSetSpeed };
   Action action = Action::kPause;
@@ -41,7 +41,7 @@ struct CommandOutcome {
   std::shared_ptr<const Snapshot> snapshot;  // Reset: the state right after it
 };
 
-// An event of the live session (API.md WebSocket `event`): the simulation's own events
+// An event of the live session (docs/api.md WebSocket `event`): the simulation's own events
 // ("push_started", "fall_detected", "action_started", "fallen", "sim_diverged") plus the
 // session's ("reset", "trial_done").
 struct SessionEvent {

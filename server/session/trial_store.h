@@ -1,4 +1,4 @@
-// The trial results the server keeps (API.md GET /api/v1/trials): the most recent `capacity`
+// The trial results the server keeps (docs/api.md GET /api/v1/trials): the most recent `capacity`
 // results, from headless API trials ("api") and from pushes in the live simulation ("live").
 // Thread-safe; ids increase from 1 and are never reused. Stored results are immutable and shared.
 #pragma once

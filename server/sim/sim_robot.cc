@@ -131,7 +131,7 @@ void SimRobot::ApplyDueCommands() {
 
 void SimRobot::Actuate(const JointCommand& command) {
   // The NAO's servos cannot move faster than the motors' no-load speed: limit the step of the
-  // target per control period (NAO_FACTS §6.2). LHipYawPitch drives both hips.
+  // target per control period (models/nao/SOURCES.md *Actuators*). LHipYawPitch drives both hips.
   const SceneModel& scene = world_.scene();
   const mjModel* m = world_.model();
   const double period_s = profile_.control_period_s;

@@ -105,7 +105,7 @@ struct PushStatus {
   Eigen::Vector3d p_W_application = Eigen::Vector3d::Zero();
 };
 
-// The live state published by the loop thread (API.md *Snapshot*).
+// The live state published by the loop thread (docs/api.md *Snapshot*).
 struct Snapshot {
   double time_s = 0.0;
   bool paused = false;

@@ -23,7 +23,7 @@ struct SimulationOptions {
   std::vector<ObjectSpec> objects;
 };
 
-// Validation failure of a command, in the API's error vocabulary (API.md *Errors*).
+// Validation failure of a command, in the API's error vocabulary (docs/api.md *Errors*).
 struct SimError {
   std::string code;     // "bad_request" | "conflict" | ...
   std::string message;  // names the field
@@ -78,7 +78,7 @@ class Simulation {
   // "sim_diverged", ...). Keep it cheap and non-blocking.
   void SetEventSink(std::function<void(const TrialEvent&)> sink);
 
-  // Scene description for the viewer (API.md GET /api/v1/model) in plain structs.
+  // Scene description for the viewer (docs/api.md GET /api/v1/model) in plain structs.
   struct GeomInfo {
     std::string name;  // MJCF name ("" if unnamed); objects are "object:<object name>"
     std::string body;  // "world" for static geoms

@@ -1,8 +1,9 @@
-// TrialRecorder: measures one push trial from the push to the end of the fall (DESIGN §4):
-// samples the CoM track every 10 ms, collects events, decides when the fall has ended (CoM height
-// below 45 % of its value at the push, a non-foot body on the floor, or a non-foot body landing on
-// an object — a robot caught by the vase it fell onto has fallen) and computes the outcome
-// (fall heading = heading of the horizontal CoM displacement from the push to the fall end).
+// TrialRecorder: measures one push trial from the push to the end of the fall (docs/architecture.md
+// *Conventions*, fall outcome): samples the CoM track every 10 ms, collects events, decides when
+// the fall has ended (CoM height below 45 % of its value at the push, a non-foot body on the floor,
+// or a non-foot body landing on an object — a robot caught by the vase it fell onto has fallen) and
+// computes the outcome (fall heading = heading of the horizontal CoM displacement from the push to
+// the fall end).
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// Every HTTP route of API.md over a real loopback socket: results, error codes (400, 401, 403,
+// Every HTTP route of docs/api.md over a real loopback socket: results, error codes (400, 401, 403,
 // 404, 405, 409, 413, 431), static files (types, caching, traversal), security (token, Origin),
 // limits and timeouts.
 #include <unistd.h>

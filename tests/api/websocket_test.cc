@@ -1,4 +1,4 @@
-// The WebSocket API (API.md *WebSocket*) over a real loopback socket with a Beast client:
+// The WebSocket API (docs/api.md *WebSocket*) over a real loopback socket with a Beast client:
 // hello, every op with id'd replies, subscribe rates, events, malformed and oversized messages.
 #include "api_test_util.h"
 

@@ -139,8 +139,8 @@ TEST_F(NaoModel, EveryInterfaceNameExists) {
     EXPECT_GE(Id(mjOBJ_KEY, k), 0) << k;
 }
 
-// NAO_FACTS §1.2: link lengths, and torso origin 85 + 100 + 102.9 + 45.19 = 333.09 mm above
-// the sole with straight legs.
+// SOURCES.md *Kinematics*: link lengths, and torso origin 85 + 100 + 102.9 + 45.19 = 333.09 mm
+// above the sole with straight legs.
 TEST_F(NaoModel, LinkLengthsReproduceAldebaranDimensions) {
   mj_forward(model_.get(), data_.get());
   const Eigen::Vector3d torso = BodyPos("torso");
@@ -175,8 +175,8 @@ TEST_F(NaoModel, LinkLengthsReproduceAldebaranDimensions) {
   EXPECT_NEAR(BodyPos("r_ankle").z() - SoleBottomZ("r_sole"), kFootHeight_m, 1e-9);
 }
 
-// The URDF tensors are about the CoM (NAO_FACTS §2.1); MuJoCo's body_inertia holds the
-// principal moments of exactly that tensor. Aldebaran's I_o (about the joint) would differ.
+// The URDF tensors are about the CoM (SOURCES.md *Mass properties*); MuJoCo's body_inertia holds
+// the principal moments of exactly that tensor. Aldebaran's I_o (about the joint) would differ.
 TEST_F(NaoModel, InertiasAreTheCoMReferencedUrdfTensors) {
   struct Link {
     const char* body;
@@ -197,7 +197,8 @@ TEST_F(NaoModel, InertiasAreTheCoMReferencedUrdfTensors) {
     std::sort(actual.data(), actual.data() + 3);
     EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << l.body;
   }
-  // Thigh: the I_o value (1.64e-3 about x, NAO_FACTS §2.1) must not be what we simulate.
+  // Thigh: the I_o value (1.64e-3 about x, SOURCES.md *Mass properties*) must not be what we
+  // simulate.
   const int thigh = Id(mjOBJ_BODY, "LThigh");
   EXPECT_LT(
       *std::max_element(model_->body_inertia + 3 * thigh, model_->body_inertia + 3 * thigh + 3),

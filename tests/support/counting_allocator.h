@@ -1,6 +1,7 @@
-// Counting allocator for the no-allocation tests (STYLE 9): replaces the global operator
-// new/delete and interposes malloc/calloc/realloc/aligned allocation (glibc __libc_* entry points,
-// so MuJoCo's C allocations are seen too) with forwarders that count while a CountingScope lives.
+// Counting allocator for the no-allocation tests (docs/performance.md): replaces the global
+// operator new/delete and interposes malloc/calloc/realloc/aligned allocation (glibc __libc_* entry
+// points, so MuJoCo's C allocations are seen too) with forwarders that count while a CountingScope
+// lives.
 //
 // It defines the process's allocation functions: include it in exactly ONE .cc of a test binary.
 #pragma once

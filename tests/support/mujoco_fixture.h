@@ -31,7 +31,7 @@ std::string NaoScenePath();
 // carrying MuJoCo's message and throws std::runtime_error; never returns null.
 MjModelPtr LoadModelOrDie(const std::string& path);
 
-// Same for an inline MJCF string (small unit-test models; STYLE.md habit 13).
+// Same for an inline MJCF string (small unit-test models).
 MjModelPtr LoadModelFromStringOrDie(std::string_view xml);
 
 // mj_makeData with a non-null check.

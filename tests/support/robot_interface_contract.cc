@@ -47,7 +47,8 @@ TEST_P(RobotInterfaceContract, StandingRobotFeelsGravityOnImuAndFeet) {
   SensorFrame s;
   b.robot->ReadSensors(s);
   EXPECT_NEAR(s.accel_T_m_s2.norm(), 9.81, 0.5);
-  EXPECT_GT(s.accel_T_m_s2.z(), 9.0);  // +z up when upright (MuJoCo convention, see NAO_FACTS §4)
+  EXPECT_GT(s.accel_T_m_s2.z(),
+            9.0);  // +z up when upright (MuJoCo convention, SOURCES.md *Sensors*)
   EXPECT_NEAR(SumFsr(s), 5.305 * 9.81, 0.1 * 5.305 * 9.81);
   EXPECT_LT(std::abs(s.roll_rad), 0.05);
   EXPECT_LT(std::abs(s.pitch_rad), 0.05);

@@ -1,5 +1,6 @@
-// The contract every RobotInterface implementation must pass (DESIGN §2: "the same contract test
-// run over every RobotInterface"). A backend's test instantiates it with a factory:
+// The contract every RobotInterface implementation must pass (docs/architecture.md
+// *The backend seam*: one contract test run over every RobotInterface). A backend's test
+// instantiates it with a factory:
 //
 //   INSTANTIATE_TEST_SUITE_P(SimRobot, RobotInterfaceContract, ::testing::Values(MakeSimBackend));
 //

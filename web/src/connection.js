@@ -1,6 +1,6 @@
 // Connection to the safefall server: HTTP helpers and one WebSocket with automatic reconnect.
 //
-// Reads: the server's WebSocket messages (`hello`, `state`, `event`, `reply`, API.md).
+// Reads: the server's WebSocket messages (`hello`, `state`, `event`, `reply`, docs/api.md).
 // Writes: WebSocket requests `{"id", "op", ...}`; each returns a Promise of the reply's `result`
 //   (rejected with an Error carrying the API error's `code`, `message`, `field`).
 // Parameters: ConnectionConfig below (backoff, request timeout, stream rate).

@@ -1,4 +1,4 @@
-// Frame and heading conventions of the viewer (DESIGN.md §4), in one place.
+// Frame and heading conventions of the viewer (docs/architecture.md *Conventions*), in one place.
 //
 // World frame: x forward (the robot's initial facing), y left, z up; metres.
 // three.js is y-up: the scene holds one root group rotated −90° about x, so everything added to

@@ -1,6 +1,6 @@
 // safefall viewer: wires the connection, the 3D scene, overlays, controls, plots and trials.
 //
-// Reads: GET /api/v1/model, /state, /controller, /trials; the WebSocket stream (API.md).
+// Reads: GET /api/v1/model, /state, /controller, /trials; the WebSocket stream (docs/api.md).
 // Writes: WebSocket ops reset, push, controller, objects, sim, trial.
 // Parameters: ViewerConfig below. window.safefall exposes read-only state for the browser tests.
 

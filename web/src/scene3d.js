@@ -73,7 +73,7 @@ export class Scene3D {
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0xe8edf2);
 
-    // World root: z-up world coordinates inside, y-up three.js outside (DESIGN.md §4).
+    // World root: z-up world coordinates inside, y-up three.js outside (docs/architecture.md *Conventions*).
     this.root = new THREE.Group();
     this.root.name = 'WorldRoot';
     this.root.rotation.x = -Math.PI / 2;

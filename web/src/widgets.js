@@ -1,7 +1,7 @@
 // Small SVG widgets: the target-heading dial and the foot-pressure (FSR) bars.
 //
 // Dial: seen from above with the robot facing up: 0° up (forward), +90° right (the robot's right),
-//   ±180° down, as API headings (DESIGN.md §4).
+//   ±180° down, as API headings (docs/architecture.md *Conventions*).
 // FSR widget: both soles seen from above (robot facing up), one bar per sensor at its position in
 //   the ankle frame (NAO docs, docs/viewer.md), bar length ∝ force, 0–FsrConfig.fullScale_N.
 
@@ -97,7 +97,7 @@ export class HeadingDial {
 
 export const FsrConfig = {
   fullScale_N: 25,  // NAO FSR working range 0–25 N (Aldebaran FSR docs)
-  // Sensor positions in the ankle frame (x forward, y left), metres (NAO docs, NAO_FACTS §3.2).
+  // Sensor positions in the ankle frame (x forward, y left), metres (Aldebaran FSR page, models/nao/SOURCES.md *Sensors*).
   positions_m: {
     LFsrFL: [0.07025, 0.0299], LFsrFR: [0.07025, -0.0231], LFsrRL: [-0.03025, 0.0299], LFsrRR: [-0.02965, -0.0191],
     RFsrFL: [0.07025, 0.0231], RFsrFR: [0.07025, -0.0299], RFsrRL: [-0.03025, 0.0191], RFsrRR: [-0.02965, -0.0299],

@@ -25,7 +25,8 @@ TEST(OracleEstimator, StandingFromTruthAndFromImuAgree) {
   fallback.Reset(s, nullptr, b);
   EXPECT_TRUE(a.from_ground_truth);
   EXPECT_FALSE(b.from_ground_truth);
-  // The CoM lies above the support polygon, 0.2–0.35 m high (NAO_FACTS: CoM ≈ 0.26 m).
+  // The CoM lies above the support polygon, 0.2–0.35 m high (the model stands with its CoM ≈ 0.26 m
+  // high).
   EXPECT_GT(a.p_W_com.z(), 0.2);
   EXPECT_LT(a.p_W_com.z(), 0.35);
   EXPECT_NEAR(b.p_W_com.z(), a.p_W_com.z(), 0.005);  // anchor sole on the floor

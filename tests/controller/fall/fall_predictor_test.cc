@@ -98,8 +98,8 @@ TEST(FallPredictor, DiagonalCornerTipKeepsItsSymmetryAlsoAsAPointMass) {
 }
 
 TEST(FallPredictor, TimeToFallMatchesThePendulumTable) {
-  // FALL_CONTROL §1.3: l = 0.27 m, θ0 = 10°, θ̇0 = 0.5 rad/s → 0.42 s to the floor (90°); our end
-  // is the CoM at 0.12 m (≈ 64°), earlier. Point mass, hinge.
+  // Rigid inverted pendulum (θ̈ = (g/l) sin θ): l = 0.27 m, θ0 = 10°, θ̇0 = 0.5 rad/s → 0.42 s to the
+  // floor (90°); our end is the CoM at 0.12 m (≈ 64°), earlier. Point mass, hinge.
   FallPredictorConfig cfg;
   cfg.use_body_inertia = false;
   const double l = 0.27, th = 10.0 / kDegPerRad;

@@ -1,10 +1,10 @@
-// Proof that FallController::Update never touches the heap per tick (issue 7, STYLE 9): this test
-// binary (fall_tests) replaces the global operator new/delete and interposes malloc/calloc/
-// realloc/aligned allocation (glibc __libc_* entry points, so MuJoCo's C allocations would be
-// seen too: the positive control counts those of FallController::Create) with counting forwarders.
-// Counted: N ticks of a standing robot (balancing: estimate + detect), and the ticks of the acting
-// phase of a lift + inertia-shaping fall (swing-leg IK + J_I shaping) on a kinematic fake tilt (no
-// physics), and the one trigger tick (prediction and planning, no avoid-objects).
+// Proof that FallController::Update never touches the heap per tick (issue 7, docs/performance.md):
+// this test binary (fall_tests) replaces the global operator new/delete and interposes
+// malloc/calloc/ realloc/aligned allocation (glibc __libc_* entry points, so MuJoCo's C allocations
+// would be seen too: the positive control counts those of FallController::Create) with counting
+// forwarders. Counted: N ticks of a standing robot (balancing: estimate + detect), and the ticks of
+// the acting phase of a lift + inertia-shaping fall (swing-leg IK + J_I shaping) on a kinematic
+// fake tilt (no physics), and the one trigger tick (prediction and planning, no avoid-objects).
 #include <gtest/gtest.h>
 
 #include <atomic>

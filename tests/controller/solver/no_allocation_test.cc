@@ -1,5 +1,6 @@
-// Proof that the per-tick solver calls never touch the heap (STYLE 9): this test binary replaces
-// the global operator new/delete and interposes malloc/calloc/realloc/aligned allocation (glibc
+// Proof that the per-tick solver calls never touch the heap (docs/performance.md): this test binary
+// replaces the global operator new/delete and interposes malloc/calloc/realloc/aligned allocation
+// (glibc
 // __libc_* entry points, so MuJoCo's C allocations are seen too) with counting forwarders.
 #include <gtest/gtest.h>
 

@@ -42,7 +42,7 @@ TEST(RobotModelTest, NaoChainsCoordinatesAndCoupling) {
     for (JointId j : model->LegJoints(OtherSide(s))) EXPECT_FALSE(model->JointMovesFoot(j, s));
     for (JointId j : model->ArmJoints(s)) EXPECT_FALSE(model->JointMovesFoot(j, s));
   }
-  EXPECT_NEAR(model->TotalMass_kg(), 5.30535, 1e-4);  // NAO_FACTS §2.2 V5 sum
+  EXPECT_NEAR(model->TotalMass_kg(), 5.30535, 1e-4);  // SOURCES.md *Mass properties*: V5 sum
 }
 
 TEST(RobotModelTest, NaoSixDofLegCanBeTheLeft) {
@@ -69,7 +69,7 @@ TEST(RobotModelTest, NaoSolesFsrsAndLimitsComeFromTheMjcf) {
     EXPECT_NEAR(sole.center_A.y(), m->geom_pos[3 * g + 1], 1e-12);
     EXPECT_NEAR(sole.half_size.x(), m->geom_size[3 * g], 1e-12);
     EXPECT_NEAR(sole.half_size.y(), m->geom_size[3 * g + 1], 1e-12);
-    EXPECT_NEAR(sole.bottom_z_A, -0.04519, 1e-9);  // FootHeight (NAO_FACTS §1.2)
+    EXPECT_NEAR(sole.bottom_z_A, -0.04519, 1e-9);  // FootHeight (SOURCES.md *Kinematics*)
     // Corners counter-clockwise seen from above.
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d e1 = sole.corners_A[(i + 1) % 4] - sole.corners_A[i];
@@ -84,7 +84,7 @@ TEST(RobotModelTest, NaoSolesFsrsAndLimitsComeFromTheMjcf) {
       EXPECT_NEAR(model->FsrPosition_A(static_cast<FsrId>(f))[i], m->site_pos[3 * site + i], 1e-12);
     }
   }
-  EXPECT_DOUBLE_EQ(model->Limit(kLHipYawPitch).speed_rad_s, 4.32);  // NAO_FACTS §6.2
+  EXPECT_DOUBLE_EQ(model->Limit(kLHipYawPitch).speed_rad_s, 4.32);  // SOURCES.md *Actuators*
   EXPECT_DOUBLE_EQ(model->Limit(kRKneePitch).speed_rad_s, 6.64);
   EXPECT_DOUBLE_EQ(model->Limit(kLWristYaw).speed_rad_s, 17.38);
   EXPECT_DOUBLE_EQ(model->Limit(kHeadPitch).speed_rad_s, 6.47);

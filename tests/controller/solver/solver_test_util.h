@@ -1,4 +1,4 @@
-// Shared helpers of the solver tests: a small inline NAO-topology model (STYLE 13) with rotated
+// Shared helpers of the solver tests: a small inline NAO-topology model with rotated
 // body frames and full inertia tensors (so frame mistakes show), random configurations, finite
 // differences and the full NAO model path.
 #pragma once

@@ -73,7 +73,7 @@ TEST(CopTest, FsrCopIsTheForceWeightedMeanAndLiesOnTheSole) {
   ASSERT_TRUE(model);
   SolverData data(*model);
   std::mt19937 rng(43);
-  std::uniform_real_distribution<double> force(0.0, 25.0);  // FSR range, NAO_FACTS §3.2
+  std::uniform_real_distribution<double> force(0.0, 25.0);  // FSR range, SOURCES.md *Sensors*
   for (int trial = 0; trial < 50; ++trial) {
     const JointVector q = testing::RandomJoints(*model, rng);
     const BasePose base = testing::RandomBase(rng);
