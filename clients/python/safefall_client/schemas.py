@@ -1,0 +1,281 @@
+"""Typed results and request bodies: one dataclass per schema of server/api/openapi.json.
+
+Field names are the API's, units included (`force_N`, `time_s`, `heading_deg`). Every field
+may be absent (None) so that an older or newer server never breaks decoding; fields the
+client does not know yet are kept in `.extra`. tests/test_contract.py checks these classes
+against openapi.json field by field.
+"""
+
+import dataclasses
+from typing import Any, Dict, List, Optional
+
+from .record import UNSET, Record, opt
+
+POSES = ("stand", "single_support_left", "single_support_right")
+SUPPORT_ACTIONS = ("none", "lift_left", "lift_right", "step_left", "step_right", "auto")
+SIM_ACTIONS = ("pause", "resume", "step", "set_speed")
+PROFILES = ("ideal", "nao_hardware")
+PUSH_KINDS = ("force", "actuator")
+PHASES = ("balancing", "falling", "acting", "fallen")
+TRIAL_SOURCES = ("api", "live", "cli", "sweep")
+EVENTS = ("push_started", "fall_detected", "action_started", "fallen", "trial_done", "reset",
+          "sim_diverged")
+
+# Fields the client sends although the server's openapi.json may not list them yet (work in
+# progress on the server side). The contract check accepts them missing from the spec, and
+# checks them like any other field once the spec has them.
+PENDING_FIELDS = {
+    "Push": ("kind", "speed_mps", "stroke_m"),
+}
+
+
+@dataclasses.dataclass
+class Health(Record):
+    ok: Optional[bool] = None
+    backend: Optional[str] = opt(enum=("sim", "nao", "fake_nao"))
+    profile: Optional[str] = None
+    version: Optional[str] = None
+
+
+@dataclasses.dataclass
+class Model(Record):
+    """GET /model: the scene for a viewer; geoms in their body's frame, quat [w, x, y, z]."""
+
+    bodies: Optional[List[dict]] = None
+    geoms: Optional[List[dict]] = None
+    joints: Optional[List[dict]] = None
+    objects: Optional[List[dict]] = None
+
+
+@dataclasses.dataclass
+class Object(Record):
+    """A cylinder on the floor the fall should avoid (world frame, metres)."""
+
+    name: Optional[str] = None
+    x_m: Optional[float] = None
+    y_m: Optional[float] = None
+    radius_m: Optional[float] = None
+    height_m: Optional[float] = None
+    weight: Optional[float] = None
+
+
+@dataclasses.dataclass
+class Objects(Record):
+    objects: Optional[List[Object]] = None
+
+
+@dataclasses.dataclass
+class BodyPose(Record):
+    name: Optional[str] = None
+    pos: Optional[List[float]] = None
+    quat: Optional[List[float]] = None
+
+
+@dataclasses.dataclass
+class ControllerState(Record):
+    """Snapshot.controller: the fall controller's phase and its current prediction."""
+
+    phase: Optional[str] = opt(enum=PHASES)
+    enabled: Optional[bool] = None
+    support_action: Optional[str] = None
+    action_used: Optional[str] = None
+    inertia_shaping: Optional[bool] = None
+    predicted_heading_deg: Optional[float] = opt(nullable=True)
+    default_heading_deg: Optional[float] = opt(nullable=True)
+    target_heading_deg: Optional[float] = opt(nullable=True)
+    time_to_fall_s: Optional[float] = opt(nullable=True)
+    trigger_time_s: Optional[float] = opt(nullable=True)
+    trigger_lean_deg: Optional[float] = None
+
+
+@dataclasses.dataclass
+class PushState(Record):
+    """Snapshot.push: the push in progress (None when there is none)."""
+
+    active: Optional[bool] = None
+    heading_deg: Optional[float] = None
+    force_N: Optional[float] = None
+    p_W_application: Optional[List[float]] = None
+
+
+@dataclasses.dataclass
+class Snapshot(Record):
+    """GET /state and every WebSocket state frame. Positions are world frame (x forward,
+    y left, z up, metres); `joints` maps NAOqi joint names to radians."""
+
+    time_s: Optional[float] = None
+    paused: Optional[bool] = None
+    speed: Optional[float] = None
+    backend: Optional[str] = None
+    profile: Optional[str] = None
+    bodies: Optional[List[BodyPose]] = None
+    joints: Optional[Dict[str, float]] = None
+    com: Optional[List[float]] = None
+    cop: Optional[List[float]] = opt(nullable=True)
+    capture_point: Optional[List[float]] = None
+    support_polygon: Optional[List[List[float]]] = None
+    lean_deg: Optional[float] = None
+    fsr_N: Optional[Dict[str, float]] = None
+    controller: Optional[ControllerState] = None
+    push: Optional[PushState] = opt(nullable=True)
+    objects: Optional[List[Object]] = None
+
+
+@dataclasses.dataclass
+class Push(Record):
+    """A push (POST /push, or the `push` of a trial). `heading_deg` is the direction the
+    push goes toward: 0 = from behind, +90 = toward the robot's right.
+
+    kind "force" (the default): `force_N` for `duration_s`. kind "actuator": a rod moving at
+    `speed_mps` for at most `stroke_m` (docs/api.md lists the fields the server accepts).
+    """
+
+    heading_deg: Optional[float] = None
+    force_N: Optional[float] = None
+    duration_s: Optional[float] = None
+    kind: Optional[str] = opt(enum=PUSH_KINDS)
+    speed_mps: Optional[float] = None
+    stroke_m: Optional[float] = None
+    body: Optional[str] = None
+    height_m: Optional[float] = None
+    release_on_trigger: Optional[bool] = None
+
+
+@dataclasses.dataclass
+class PushResult(Record):
+    push_id: Optional[int] = None
+    applied_at_s: Optional[float] = None
+
+
+@dataclasses.dataclass
+class ControllerConfig(Record):
+    """GET/PUT /controller. For PUT only the fields you set are sent (partial update);
+    `target_heading_deg=None` is sent as null ("avoid the objects / none")."""
+
+    enabled: Optional[bool] = None
+    support_action: Optional[str] = opt(enum=SUPPORT_ACTIONS)
+    inertia_shaping: Optional[bool] = None
+    target_heading_deg: Optional[float] = opt(nullable=True, default=UNSET)
+    trigger_lean_deg: Optional[float] = None
+
+
+@dataclasses.dataclass
+class Profile(Record):
+    """GET/PUT /profile: a base profile and overrides (the reply has every field)."""
+
+    profile: Optional[str] = opt(enum=PROFILES)
+    control_period_s: Optional[float] = None
+    command_latency_s: Optional[float] = None
+    joint_velocities: Optional[bool] = None
+    ground_truth_pose: Optional[bool] = None
+    has_yaw: Optional[bool] = None
+    joint_angle_noise_rad: Optional[float] = None
+    imu_angle_noise_rad: Optional[float] = None
+    yaw_drift_rad_s: Optional[float] = None
+    fsr_noise_N: Optional[float] = None
+    torque_scale: Optional[float] = None
+
+
+@dataclasses.dataclass
+class Reset(Record):
+    pose: Optional[str] = opt(enum=POSES)
+    seed: Optional[int] = None
+
+
+@dataclasses.dataclass
+class SimCommand(Record):
+    action: Optional[str] = opt(enum=SIM_ACTIONS)
+    steps: Optional[int] = None
+    speed: Optional[float] = None
+
+
+@dataclasses.dataclass
+class SimStatus(Record):
+    paused: Optional[bool] = None
+    speed: Optional[float] = None
+    time_s: Optional[float] = None
+
+
+@dataclasses.dataclass
+class TrialRequest(Record):
+    """POST /trials: one headless trial. `profile` is a profile name or a `Profile`."""
+
+    pose: Optional[str] = opt(enum=POSES)
+    push: Optional[Push] = None
+    controller: Optional[ControllerConfig] = None
+    objects: Optional[List[Object]] = None
+    profile: Any = None
+    seed: Optional[int] = None
+    max_time_s: Optional[float] = None
+    push_delay_s: Optional[float] = None
+
+
+@dataclasses.dataclass
+class TrackPoint(Record):
+    """TrialResult.track: support quantities parallel to com_track."""
+
+    t: Optional[float] = None
+    cop: Optional[List[float]] = opt(nullable=True)
+    capture_point: Optional[List[float]] = None
+    support_polygon: Optional[List[List[float]]] = None
+    lean_deg: Optional[float] = None
+
+
+@dataclasses.dataclass
+class TrialEvent(Record):
+    t: Optional[float] = None
+    event: Optional[str] = None
+    detail: Optional[str] = None
+
+
+@dataclasses.dataclass
+class TrialResult(Record):
+    """A finished trial (POST /trials, GET /trials[/id]). `com_track` rows are
+    [t_s, x_m, y_m, z_m] every 10 ms; summaries (GET /trials without full) have no tracks."""
+
+    id: Optional[int] = None
+    source: Optional[str] = opt(enum=TRIAL_SOURCES)
+    fell: Optional[bool] = None
+    diverged: Optional[bool] = None
+    fall_heading_deg: Optional[float] = opt(nullable=True)
+    predicted_heading_deg: Optional[float] = opt(nullable=True)
+    default_heading_deg: Optional[float] = opt(nullable=True)
+    time_to_fall_s: Optional[float] = opt(nullable=True)
+    predicted_time_to_fall_s: Optional[float] = opt(nullable=True)
+    support_action_used: Optional[str] = None
+    inertia_shaping: Optional[bool] = None
+    objects_hit: Optional[List[str]] = None
+    trigger_time_s: Optional[float] = opt(nullable=True)
+    fall_end_time_s: Optional[float] = opt(nullable=True)
+    com_track: Optional[List[List[float]]] = None
+    track: Optional[List[TrackPoint]] = None
+    events: Optional[List[TrialEvent]] = None
+    request: Optional[TrialRequest] = None
+
+
+@dataclasses.dataclass
+class TrialList(Record):
+    trials: Optional[List[TrialResult]] = None
+
+
+@dataclasses.dataclass
+class Hello(Record):
+    """The first WebSocket message (type "hello")."""
+
+    session_id: Any = None
+    server_id: Any = None
+    model_url: Optional[str] = None
+    version: Optional[str] = None
+    backend: Optional[str] = None
+    rate_hz: Optional[float] = None
+    max_message_bytes: Optional[int] = None
+
+
+@dataclasses.dataclass
+class Event(Record):
+    """A WebSocket event: `event` is one of EVENTS, `t` the simulation time (s)."""
+
+    event: Optional[str] = None
+    t: Optional[float] = None
+    detail: Any = None
+    trial_id: Optional[int] = None

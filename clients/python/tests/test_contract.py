@@ -1,0 +1,88 @@
+"""The client agrees with server/api/openapi.json, and the check finds disagreements."""
+
+import copy
+import json
+
+import pytest
+from conftest import OPENAPI
+
+import safefall_client
+from safefall_client import contract
+
+
+@pytest.fixture(scope="module")
+def spec():
+    with open(OPENAPI, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def test_client_agrees_with_openapi(spec):
+    found = contract.problems(spec)
+    assert found == [], "client and openapi.json disagree:\n" + "\n".join(found)
+
+
+def test_version_follows_the_api(spec):
+    assert safefall_client.API_VERSION == spec["info"]["version"].split(".")[0]
+    assert safefall_client.__version__.split(".")[0] == safefall_client.API_VERSION
+
+
+def _schemas(s):
+    return s["components"]["schemas"]
+
+
+MUTATIONS = {
+    "field added to Push": (
+        lambda s: _schemas(s)["Push"]["properties"].update(new_N={"type": "number"}),
+        "new_N: in openapi.json, missing from Push"),
+    "snapshot field removed": (
+        lambda s: _schemas(s)["Snapshot"]["properties"]["controller"]["properties"]
+        .pop("phase"), "controller.phase: in ControllerState, not in openapi.json"),
+    "type changed": (
+        lambda s: _schemas(s)["SimCommand"]["properties"]["steps"].update(type="number"),
+        "steps: openapi.json type number, client integer"),
+    "nullable changed": (
+        lambda s: _schemas(s)["TrialResult"]["properties"]["fall_heading_deg"].pop("nullable"),
+        "fall_heading_deg: nullable False in openapi.json"),
+    "enum changed": (
+        lambda s: _schemas(s)["ControllerConfig"]["properties"]["support_action"]["enum"]
+        .append("jump"), "support_action: enum"),
+    "operation removed": (
+        lambda s: s["paths"].pop("/api/v1/sim"), "client method sim(), not in openapi.json"),
+    "operation added": (
+        lambda s: s["paths"]["/api/v1/health"].update(post={}),
+        "operation POST /api/v1/health: in openapi.json, no client method"),
+    "query parameter added": (
+        lambda s: s["paths"]["/api/v1/trials"]["get"]["parameters"].append(
+            {"name": "offset", "in": "query"}), "not in the method: ['offset']"),
+    "nested reply field added": (
+        lambda s: _schemas(s)["TrialResult"]["properties"]["track"]["items"]["properties"]
+        .update(x={"type": "integer"}), "track[].x: in openapi.json, missing from TrackPoint"),
+    "pending field lands with another enum": (
+        lambda s: _schemas(s)["Push"]["properties"].update(
+            kind={"type": "string", "enum": ["force", "rod"]}), "kind: enum"),
+    "major version bumped": (
+        lambda s: s["info"].update(version="2"), "info.version '2'"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(MUTATIONS))
+def test_check_finds_disagreement(spec, name):
+    mutate, expected = MUTATIONS[name]
+    bad = copy.deepcopy(spec)
+    mutate(bad)
+    found = contract.problems(bad)
+    assert any(expected in p for p in found), f"{name}: {found}"
+
+
+def test_pending_actuator_fields_agree_once_they_land(spec):
+    landed = copy.deepcopy(spec)
+    _schemas(landed)["Push"]["properties"].update(
+        kind={"type": "string", "enum": ["force", "actuator"]},
+        speed_mps={"type": "number"}, stroke_m={"type": "number"})
+    assert contract.problems(landed) == []
+
+
+def test_command_line(capsys):
+    assert contract.main([OPENAPI]) == 0
+    assert "agrees" in capsys.readouterr().out
+    assert contract.main([]) == 2
