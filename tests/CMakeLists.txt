@@ -37,3 +37,6 @@ safefall_test_dir(session_tests DIR session LIBS safefall_session)
 safefall_test_dir(api_tests DIR api LIBS safefall_api)
 safefall_test_dir(app_tests DIR app LIBS safefall_app)
 safefall_test_dir(scenario_tests DIR scenarios LIBS safefall_api TIMEOUT 900)
+
+# Python client tests and examples (clients/python), through Debian's python3.
+add_subdirectory(python)

@@ -1,8 +1,8 @@
 """Plotting helpers (need Debian's python3-matplotlib; the rest of the package does not).
 
 `plot_com_tracks({"no control": r1, "lift right": r2}, "tracks.svg")` draws the CoM ground
-tracks of TrialResults seen from above (x forward up the page, y left to the left, as in the
-paper's top views) next to the CoM height over time, and writes an SVG (or any format
+tracks of TrialResults seen from above (x forward up the page, y left to the left, a circle
+at the end, as in the paper's Figs. 9-13) next to the CoM height over time, and writes an SVG (or any format
 matplotlib knows from the suffix).
 """
 
@@ -43,10 +43,11 @@ def plot_com_tracks(results, path, title=None):
         y = [row[2] for row in track]
         z = [row[3] for row in track]
         heading = getattr(r, "fall_heading_deg", None)
-        text = f"{label} ({heading:.0f}°)" if heading is not None else label
-        # Top view: x forward up the page, y (left) to the left.
+        text = f"{label} ({round(heading) or 0:d}°)" if heading is not None else label
+        # Top view: x forward up the page, y (left) to the left; a circle at the end, as the
+        # paper's Figs. 9-13 do.
         line, = top.plot([-v for v in y], x, label=text)
-        top.plot([-y[0]], [x[0]], "o", color=line.get_color())
+        top.plot([-y[-1]], [x[-1]], "o", color=line.get_color())
         side.plot(t, z, color=line.get_color(), label=label)
     top.set_xlabel("right of the robot  −y [m]")
     top.set_ylabel("forward  x [m]")

@@ -11,6 +11,9 @@ reconnects with backoff (up to `max_retries` attempts per outage, None = forever
 subscribe again and goes on; frames in between are lost (the stream is latest-only anyway).
 `reconnects` counts the reconnects, `hello` is the latest hello (its `server_id` changes when
 the server restarted), `on_reconnect(hello)` is called after each one.
+
+The connection opens on entering the `with` / `async with` block (or `open()`), else at the
+first message: open it before acting when you need the events that action causes.
 """
 
 import asyncio
@@ -216,8 +219,14 @@ class Subscription:
             ws, self._ws = self._ws, None
             await ws.close()
 
-    async def __aenter__(self):
+    async def aopen(self):
+        """Connect now (rather than at the first message): after this, every event is seen."""
+        if self._ws is None and not self._closed:
+            await self._open(after_drop=self.hello is not None)
         return self
+
+    async def __aenter__(self):
+        return await self.aopen()
 
     async def __aexit__(self, *exc):
         await self.aclose()
@@ -258,8 +267,12 @@ class Subscription:
         else:
             self._closed = True
 
+    def open(self):
+        """Synchronous aopen()."""
+        return self._run(self.aopen())
+
     def __enter__(self):
-        return self
+        return self.open()
 
     def __exit__(self, *exc):
         self.close()
