@@ -153,3 +153,35 @@ def test_token_server():
         assert srv.client.reset().time_s is not None
         with srv.client.subscribe(rate_hz=5) as sub:
             assert isinstance(sub.next(timeout=10), Snapshot)
+
+
+def test_run_sweep_grid_order_progress_and_errors(client):
+    import io
+
+    from safefall_client import run_sweep
+    out = io.StringIO()
+    rows = run_sweep(client, grid={"push.heading_deg": [0, 90],
+                                   "controller.support_action": ["none", "lift_left"]},
+                     base={"push": {"force_N": 40, "duration_s": 0.2}, "max_time_s": 2},
+                     concurrency=2, stream=out)
+    assert [r.params for r in rows] == [
+        {"push.heading_deg": 0, "controller.support_action": "none"},
+        {"push.heading_deg": 0, "controller.support_action": "lift_left"},
+        {"push.heading_deg": 90, "controller.support_action": "none"},
+        {"push.heading_deg": 90, "controller.support_action": "lift_left"}]
+    for r in rows:
+        assert r.result.request.push.heading_deg == r.params["push.heading_deg"]
+        assert r.result.request.controller.support_action == \
+            r.params["controller.support_action"]
+    lines = out.getvalue().splitlines()  # not a terminal: one line per finished trial
+    assert len(lines) == 4 and lines[-1].startswith("sweep [" + "#" * 30 + "] 4/4 100%")
+    grid = {"push.force_N": [10, 900]}
+    base = {"push": {"heading_deg": 0, "duration_s": 0.1}, "max_time_s": 1}
+    with pytest.raises(ApiError) as e:
+        run_sweep(client, grid=grid, base=base, progress=False)
+    assert e.value.field == "push.force_N"
+    rows = run_sweep(client, grid=grid, base=base, progress=False, stop_on_error=False)
+    assert rows[0].result is not None and rows[0].error is None
+    assert rows[1].result is None and rows[1].error.field == "push.force_N"
+    with pytest.raises(TypeError, match="grid"):
+        run_sweep(client, grid={"seed": 1})
