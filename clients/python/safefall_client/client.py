@@ -30,7 +30,7 @@ OPERATIONS = {
     "model": Operation("GET", "/model", None, s.Model),
     "state": Operation("GET", "/state", None, s.Snapshot),
     "reset": Operation("POST", "/reset", s.Reset, s.Snapshot),
-    "push": Operation("POST", "/push", s.Push, s.PushResult),
+    "push": Operation("POST", "/push", s.LivePush, s.PushResult),
     "controller": Operation("GET", "/controller", None, s.ControllerConfig),
     "set_controller": Operation("PUT", "/controller", s.ControllerConfig, s.ControllerConfig),
     "objects": Operation("GET", "/objects", None, s.Objects),
@@ -115,17 +115,18 @@ class Client:
 
     def push(self, heading_deg=UNSET, force_N=UNSET, duration_s=UNSET, *, kind=UNSET,
              speed_mps=UNSET, stroke_m=UNSET, body=UNSET, height_m=UNSET,
-             release_on_trigger=UNSET, **extra):
+             release_on_trigger=UNSET, reset_first=UNSET, **extra):
         """POST /push -> PushResult (push_id, applied_at_s).
 
         heading_deg: direction the push goes toward (0 = from behind, +90 = toward the
         robot's right). kind "force" (default): force_N for duration_s. kind "actuator": a rod
         at speed_mps for at most stroke_m. release_on_trigger ends it when the fall
-        controller triggers."""
+        controller triggers; reset_first resets the robot into its pose before the push."""
         fields = dict(heading_deg=heading_deg, force_N=force_N, duration_s=duration_s,
                       kind=kind, speed_mps=speed_mps, stroke_m=stroke_m, body=body,
-                      height_m=height_m, release_on_trigger=release_on_trigger)
-        return self._call("push", _body(s.Push, "push", fields, extra))
+                      height_m=height_m, release_on_trigger=release_on_trigger,
+                      reset_first=reset_first)
+        return self._call("push", _body(s.LivePush, "push", fields, extra))
 
     def controller(self):
         """GET /controller -> ControllerConfig."""

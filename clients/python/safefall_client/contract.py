@@ -55,7 +55,7 @@ def compare(spec, cls, schema, where, out):
     props = schema.get("properties")
     if props is None:
         return  # a free-form object in the spec: no field list to agree on
-    pending = set(schemas.PENDING_FIELDS.get(cls.__name__, ()))
+    pending = schemas.pending_fields(cls)
     fields = {json_name(f): (f, t) for f, t in record_fields(cls)}
     for name in sorted(set(props) - set(fields)):
         out.append(f"{where}.{name}: in openapi.json, missing from {cls.__name__}")
@@ -134,7 +134,7 @@ def problems(spec):
                 compare(spec, op.request, body, f"{where} request", out)
                 bschema, _ = _resolve(spec, body)
                 params |= set(bschema.get("properties", {}))
-                params |= set(schemas.PENDING_FIELDS.get(op.request.__name__, ())) & args
+                params |= schemas.pending_fields(op.request) & args
         elif op.request is not None:
             out.append(f"{where}: the client sends a {op.request.__name__} body, openapi.json "
                        f"has none")

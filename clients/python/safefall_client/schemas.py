@@ -24,9 +24,17 @@ EVENTS = ("push_started", "fall_detected", "action_started", "fallen", "trial_do
 # Fields the client sends although the server's openapi.json may not list them yet (work in
 # progress on the server side). The contract check accepts them missing from the spec, and
 # checks them like any other field once the spec has them.
+# Pending fields of a class apply to its subclasses too.
 PENDING_FIELDS = {
     "Push": ("kind", "speed_mps", "stroke_m"),
+    "LivePush": ("reset_first",),
+    "PushState": ("kind", "speed_mps"),
 }
+
+
+def pending_fields(cls):
+    """The pending field names of a Record class (its own and its bases')."""
+    return {n for c in cls.__mro__ for n in PENDING_FIELDS.get(c.__name__, ())}
 
 
 @dataclasses.dataclass
@@ -96,6 +104,8 @@ class PushState(Record):
     heading_deg: Optional[float] = None
     force_N: Optional[float] = None
     p_W_application: Optional[List[float]] = None
+    kind: Optional[str] = opt(enum=PUSH_KINDS)
+    speed_mps: Optional[float] = None
 
 
 @dataclasses.dataclass
@@ -139,6 +149,14 @@ class Push(Record):
     body: Optional[str] = None
     height_m: Optional[float] = None
     release_on_trigger: Optional[bool] = None
+
+
+@dataclasses.dataclass
+class LivePush(Push):
+    """POST /push (the live robot): a Push, plus `reset_first` (reset the robot into its
+    pose before pushing; servers that have it refuse a push on a fallen robot without it)."""
+
+    reset_first: Optional[bool] = None
 
 
 @dataclasses.dataclass

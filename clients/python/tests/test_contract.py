@@ -18,7 +18,10 @@ def spec():
 
 def test_client_agrees_with_openapi(spec):
     found = contract.problems(spec)
-    assert found == [], "client and openapi.json disagree:\n" + "\n".join(found)
+    assert found == [], ("client and openapi.json disagree (a field added to the API goes into "
+                         "the dataclass of clients/python/safefall_client/schemas.py, a new "
+                         "operation into client.py's OPERATIONS and a Client method):\n"
+                         + "\n".join(found))
 
 
 def test_version_follows_the_api(spec):
@@ -80,6 +83,21 @@ def test_pending_actuator_fields_agree_once_they_land(spec):
         kind={"type": "string", "enum": ["force", "actuator"]},
         speed_mps={"type": "number"}, stroke_m={"type": "number"})
     assert contract.problems(landed) == []
+
+
+def test_pending_live_push_and_snapshot_fields_agree_once_they_land(spec):
+    landed = copy.deepcopy(spec)
+    live = copy.deepcopy(_schemas(landed)["Push"])
+    live["properties"]["reset_first"] = {"type": "boolean"}
+    _schemas(landed)["LivePush"] = live
+    landed["paths"]["/api/v1/push"]["post"]["requestBody"]["content"]["application/json"][
+        "schema"] = {"$ref": "#/components/schemas/LivePush"}
+    _schemas(landed)["Snapshot"]["properties"]["push"]["properties"].update(
+        kind={"type": "string", "enum": ["force", "actuator"]}, speed_mps={"type": "number"})
+    assert contract.problems(landed) == []
+    live["properties"]["reset_now"] = {"type": "boolean"}
+    assert any("reset_now: in openapi.json, missing from LivePush" in p
+               for p in contract.problems(landed))
 
 
 def test_command_line(capsys):
