@@ -20,6 +20,8 @@ OPENAPI = os.path.join(REPO, "server", "api", "openapi.json")
 def server():
     with LocalServer(paused=True) as srv:
         yield srv
+        status = srv.stop()  # SIGTERM: a clean shutdown exits 0 within the stop timeout
+        assert status == 0, f"safefall serve exited {status}:\n" + "\n".join(srv.output[-20:])
 
 
 @pytest.fixture
