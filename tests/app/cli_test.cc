@@ -91,7 +91,7 @@ TEST(Cli, ModelThatFailsToLoadPrintsMujocosError) {
   const ScopedTempDir temp;
   const std::string dir = temp.str();
   // The robot loads (the controller's kinematics need it), the scene does not.
-  std::filesystem::copy_file(std::string(DefaultModelDir()) + "/nao.xml", dir + "/nao.xml",
+  std::filesystem::copy_file(std::string(safefall::DefaultModelDir()) + "/nao.xml", dir + "/nao.xml",
                              std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir + "/scene.xml")
       << "<mujoco><worldbody><geom type=\"bogus\"/></worldbody></mujoco>";
@@ -107,7 +107,7 @@ TEST(Cli, ShardedSweepMergesToTheFullSweep) {
   const std::string dir = temp.str();
   const std::string common =
       " --headings 0,90,180,-90 --forces 20 --quiet --threads 2 --model-dir " +
-      std::string(DefaultModelDir());
+      std::string(safefall::DefaultModelDir());
   for (const std::string& args :
        {" --out " + dir + "/full.jsonl", " --shard 0/2 --out " + dir + "/s0.jsonl",
         " --shard 1/2 --out " + dir + "/s1.jsonl"}) {
