@@ -76,6 +76,12 @@ def test_reconnects_after_a_server_restart():
         old_server = sub.hello.server_id
         assert first.stop() == 0  # SIGTERM: the server closes the WebSocket with 1001
         second = LocalServer(port=port, paused=True).start()
+        # Frames the old server sent before it closed may still be queued: read on until
+        # the reconnect, then the stream goes on from the new server.
+        for _ in range(100):
+            msg = sub.next(timeout=30)
+            if sub.reconnects:
+                break
         msg = sub.next(timeout=30)
         assert isinstance(msg, Snapshot)
         assert sub.reconnects == 1 and seen == [sub.hello.server_id]
