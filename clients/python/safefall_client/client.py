@@ -88,6 +88,11 @@ class Client:
         the server adds in `.extra`)."""
         return self._call("health")
 
+    def capabilities(self):
+        """What the live backend can do (Capabilities from GET /health; None from a server
+        that does not report them)."""
+        return self.health().capabilities
+
     def model(self):
         """GET /model -> Model (bodies, geoms, joints, objects of the scene)."""
         return self._call("model")

@@ -76,7 +76,9 @@ def compare(spec, cls, schema, where, out):
                        f"{bool(f.metadata.get('nullable'))} in the client")
         spec_enum = p.get("enum")
         client_enum = f.metadata.get("enum")
-        if spec_enum is not None or client_enum is not None:
+        enum_dropping = name in schemas.pending_fields(cls, schemas.PENDING_ENUM_DROPS)
+        if (spec_enum is not None or client_enum is not None) and not (
+                enum_dropping and client_enum is None):
             if set(spec_enum or ()) != set(client_enum or ()):
                 out.append(f"{here}: enum {sorted(spec_enum or [])} in openapi.json, "
                            f"{sorted(client_enum or [])} in the client")

@@ -29,30 +29,43 @@ PENDING_FIELDS = {
     "Push": ("kind", "speed_mps", "stroke_m"),
     "LivePush": ("reset_first",),
     "PushState": ("kind", "speed_mps"),
+    "Health": ("capabilities",),
+    "Model": ("capabilities",),
+}
+# Fields whose enum the server is dropping (any string then): the check accepts the spec's
+# enum while it is still there.
+PENDING_ENUM_DROPS = {
+    "Health": ("backend",),
 }
 
 
-def pending_fields(cls):
+def pending_fields(cls, table=None):
     """The pending field names of a Record class (its own and its bases')."""
-    return {n for c in cls.__mro__ for n in PENDING_FIELDS.get(c.__name__, ())}
+    table = PENDING_FIELDS if table is None else table
+    return {n for c in cls.__mro__ for n in table.get(c.__name__, ())}
+
+
+@dataclasses.dataclass
+class Capabilities(Record):
+    """What the live backend is and can do (in Health, Model and the WebSocket Hello). An
+    operation it cannot do answers 409 conflict naming the capability."""
+
+    backend: Optional[str] = None
+    has_ground_truth: Optional[bool] = None
+    can_push: Optional[bool] = None
+    can_reset: Optional[bool] = None
+    can_pause: Optional[bool] = None
+    objects_in_physics: Optional[bool] = None
+    control_period_s: Optional[float] = None
 
 
 @dataclasses.dataclass
 class Health(Record):
     ok: Optional[bool] = None
-    backend: Optional[str] = opt(enum=("sim", "nao", "fake_nao"))
+    backend: Optional[str] = None  # sim, or the robot's kind
     profile: Optional[str] = None
     version: Optional[str] = None
-
-
-@dataclasses.dataclass
-class Model(Record):
-    """GET /model: the scene for a viewer; geoms in their body's frame, quat [w, x, y, z]."""
-
-    bodies: Optional[List[dict]] = None
-    geoms: Optional[List[dict]] = None
-    joints: Optional[List[dict]] = None
-    objects: Optional[List[dict]] = None
+    capabilities: Optional[Capabilities] = None
 
 
 @dataclasses.dataclass
@@ -70,6 +83,17 @@ class Object(Record):
 @dataclasses.dataclass
 class Objects(Record):
     objects: Optional[List[Object]] = None
+
+
+@dataclasses.dataclass
+class Model(Record):
+    """GET /model: the scene for a viewer; geoms in their body's frame, quat [w, x, y, z]."""
+
+    bodies: Optional[List[dict]] = None
+    geoms: Optional[List[dict]] = None
+    joints: Optional[List[dict]] = None
+    objects: Optional[List[Object]] = None
+    capabilities: Optional[Capabilities] = None
 
 
 @dataclasses.dataclass
@@ -285,6 +309,7 @@ class Hello(Record):
     model_url: Optional[str] = None
     version: Optional[str] = None
     backend: Optional[str] = None
+    capabilities: Optional[Capabilities] = None
     rate_hz: Optional[float] = None
     max_message_bytes: Optional[int] = None
 

@@ -18,6 +18,18 @@ def test_health_model_state(client):
     assert isinstance(snap.joints, dict) and snap.joints
 
 
+def test_capabilities(client):
+    health_schema = client.openapi()["paths"]["/api/v1/health"]["get"]["responses"]["200"][
+        "content"]["application/json"]["schema"]
+    caps = client.capabilities()
+    if "capabilities" in health_schema.get("properties", {}):
+        assert caps.backend == "sim" and caps.can_push and caps.can_reset and caps.can_pause
+        assert caps.control_period_s > 0
+        assert client.model().capabilities == caps
+    else:  # a server from before capabilities: nothing reported, nothing invented
+        assert caps is None
+
+
 def test_served_openapi_agrees_and_version(client):
     assert contract.problems(client.openapi()) == []
     assert client.check_version() == "1"

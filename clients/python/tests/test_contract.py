@@ -100,6 +100,38 @@ def test_pending_live_push_and_snapshot_fields_agree_once_they_land(spec):
                for p in contract.problems(landed))
 
 
+def test_capabilities_agree_once_they_land(spec):
+    landed = copy.deepcopy(spec)
+    caps = {"type": "object", "properties": {
+        "backend": {"type": "string"}, "has_ground_truth": {"type": "boolean"},
+        "can_push": {"type": "boolean"}, "can_reset": {"type": "boolean"},
+        "can_pause": {"type": "boolean"}, "objects_in_physics": {"type": "boolean"},
+        "control_period_s": {"type": "number"}}}
+    _schemas(landed)["Capabilities"] = caps
+    ref = {"$ref": "#/components/schemas/Capabilities"}
+    health = landed["paths"]["/api/v1/health"]["get"]["responses"]["200"]["content"][
+        "application/json"]["schema"]["properties"]
+    health["capabilities"] = ref
+    health["backend"].pop("enum")  # robot kinds: any string
+    landed["paths"]["/api/v1/model"]["get"]["responses"]["200"]["content"][
+        "application/json"]["schema"] = {"type": "object", "properties": {
+            "bodies": {"type": "array", "items": {"type": "object"}},
+            "geoms": {"type": "array", "items": {"type": "object"}},
+            "joints": {"type": "array", "items": {"type": "object"}},
+            "objects": {"type": "array", "items": {"$ref": "#/components/schemas/Object"}},
+            "capabilities": ref}}
+    assert contract.problems(landed) == []
+    caps["properties"]["can_fly"] = {"type": "boolean"}
+    assert any("capabilities.can_fly: in openapi.json, missing from Capabilities" in p
+               for p in contract.problems(landed))
+
+
+def test_an_enum_dropped_elsewhere_is_a_disagreement(spec):
+    bad = copy.deepcopy(spec)
+    _schemas(bad)["ControllerConfig"]["properties"]["support_action"].pop("enum")
+    assert any("support_action: enum [] in openapi.json" in p for p in contract.problems(bad))
+
+
 def test_command_line(capsys):
     assert contract.main([OPENAPI]) == 0
     assert "agrees" in capsys.readouterr().out
