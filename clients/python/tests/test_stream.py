@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from safefall_client import ApiError, Event, ServerClosedError, Snapshot
+from safefall_client import ApiError, Event, SafefallConnectionError, ServerClosedError, Snapshot
 from safefall_client.testing import LocalServer
 
 
@@ -104,5 +104,23 @@ def test_without_reconnect_a_closed_socket_raises():
                 sub.next(timeout=10)
         assert e.value.close_code == 1001
         sub.close()
+    finally:
+        srv.stop()
+
+
+def test_a_killed_server_drops_the_stream_with_a_clear_error():
+    srv = LocalServer(paused=True).start()
+    try:
+        sub = srv.client.subscribe(rate_hz=10, reconnect=False)
+        assert isinstance(sub.next(timeout=10), Snapshot)
+        srv.proc.kill()  # no close frame: the TCP connection just ends
+        srv.proc.wait()
+        with pytest.raises(ServerClosedError, match="closed the WebSocket") as e:
+            for _ in range(1000):
+                sub.next(timeout=10)
+        assert e.value.close_code is None
+        sub.close()
+        with pytest.raises(SafefallConnectionError, match="connection refused"):
+            srv.client.health()
     finally:
         srv.stop()
