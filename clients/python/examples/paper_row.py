@@ -49,7 +49,7 @@ def main(argv=None):
         kind = "actuator" if "actuator" in props.get("kind", {}).get("enum", []) else "force"
     if kind == "actuator":
         push = {"kind": "actuator", "heading_deg": 0, "speed_mps": args.speed,
-                "stroke_m": args.stroke, "release_on_trigger": True}
+                "stroke_m": args.stroke, "duration_s": 3.0, "release_on_trigger": True}
     else:
         push = {"heading_deg": 0, "force_N": args.force, "duration_s": 2.0,
                 "release_on_trigger": True}

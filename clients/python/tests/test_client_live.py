@@ -121,11 +121,16 @@ def test_push_actuator_when_the_server_has_it(client):
     push_schema = client.openapi()["components"]["schemas"]["Push"]["properties"]
     client.reset()
     if "kind" in push_schema:
-        r = client.push(heading_deg=0, kind="actuator", speed_mps=0.1, stroke_m=0.05)
+        r = client.push(heading_deg=0, kind="actuator", speed_mps=0.1, stroke_m=0.05,
+                        duration_s=1)
         assert isinstance(r.push_id, int)
+        client.step(20)
+        assert client.state().push.kind == "actuator"
+        client.reset()
     else:
         with pytest.raises(ApiError) as e:
-            client.push(heading_deg=0, kind="actuator", speed_mps=0.1, stroke_m=0.05)
+            client.push(heading_deg=0, kind="actuator", speed_mps=0.1, stroke_m=0.05,
+                        duration_s=1)
         assert e.value.code == "bad_request" and e.value.field in ("kind", "speed_mps",
                                                                     "stroke_m")
         assert client.state().push is None
