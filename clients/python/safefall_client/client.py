@@ -125,7 +125,7 @@ class Client:
 
         heading_deg: direction the push goes toward (0 = from behind, +90 = toward the
         robot's right). kind "force" (default): force_N for duration_s. kind "actuator": a rod
-        at speed_mps for at most stroke_m. release_on_trigger ends it when the fall
+        at speed_mps for at most stroke_m, out for duration_s. release_on_trigger ends it when the fall
         controller triggers; reset_first resets the robot into its pose before the push."""
         fields = dict(heading_deg=heading_deg, force_N=force_N, duration_s=duration_s,
                       kind=kind, speed_mps=speed_mps, stroke_m=stroke_m, body=body,

@@ -161,7 +161,8 @@ class Push(Record):
     push goes toward: 0 = from behind, +90 = toward the robot's right.
 
     kind "force" (the default): `force_N` for `duration_s`. kind "actuator": a rod moving at
-    `speed_mps` for at most `stroke_m` (docs/api.md lists the fields the server accepts).
+    `speed_mps` for at most `stroke_m`, out for `duration_s` (docs/api.md lists the fields
+    the server accepts).
     """
 
     heading_deg: Optional[float] = None
