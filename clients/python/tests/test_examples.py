@@ -52,3 +52,15 @@ def test_examples_have_help(script, capsys):
     with pytest.raises(SystemExit) as e:
         script.main(["--help"])
     assert e.value.code == 0 and "--url" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("name", ["push_heading.py", "lift_vs_none.py", "paper_row.py"])
+def test_examples_run_as_scripts(name):
+    """Standalone, as a user runs them (their own sys.path set-up, no PYTHONPATH)."""
+    import os
+    import subprocess
+    import sys
+    path = os.path.join(os.path.dirname(__file__), "..", "examples", name)
+    r = subprocess.run([sys.executable, "-I", "-B", path, "--help"], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 0 and "--url" in r.stdout, r.stderr
