@@ -1,5 +1,7 @@
 #include "server/api/api_server.h"
 
+#include <array>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <random>
@@ -39,15 +41,68 @@ std::string EventFrame(const SessionEvent& e) {
   if (!e.detail.empty()) j["detail"] = e.detail;
   if (e.trial_id > 0) j["trial_id"] = e.trial_id;
   if (e.push_id > 0) j["push_id"] = e.push_id;
+  if (!e.cause.empty()) j["cause"] = e.cause;
   return DumpJson(j);
 }
+
+// A refused connection: writes the canned 503, shuts down its side and reads (drops) what the
+// client still sends for at most kRejectLinger, so that the 503 is not lost to a reset.
+constexpr auto kRejectLinger = std::chrono::seconds(1);
+
+class Rejection : public std::enable_shared_from_this<Rejection> {
+ public:
+  Rejection(tcp::socket socket, std::string response, std::atomic<std::size_t>* in_flight)
+      : socket_(std::move(socket)),
+        timer_(socket_.get_executor()),
+        response_(std::move(response)),
+        in_flight_(in_flight) {
+    ++*in_flight_;
+  }
+  ~Rejection() { --*in_flight_; }
+
+  void Start() {
+    timer_.expires_after(kRejectLinger);
+    timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+      if (!ec) self->Finish();
+    });
+    net::async_write(socket_, net::buffer(response_),
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       if (ec) return self->Finish();
+                       self->socket_.shutdown(tcp::socket::shutdown_send, ec);
+                       self->Drain();
+                     });
+  }
+
+ private:
+  void Drain() {
+    socket_.async_read_some(net::buffer(sink_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                              if (ec) return self->Finish();
+                              self->Drain();
+                            });
+  }
+  void Finish() {
+    beast::error_code ignored;
+    timer_.cancel();
+    socket_.close(ignored);
+  }
+
+  tcp::socket socket_;
+  net::steady_timer timer_;
+  std::string response_;
+  std::array<char, 1024> sink_{};
+  std::atomic<std::size_t>* in_flight_;
+};
 
 }  // namespace
 
 // ---- Impl ----------------------------------------------------------------------------------
 
 ApiServer::Impl::Impl(ApiServerOptions o, ApiService* s)
-    : options(std::move(o)), service(s), instance_id(RandomHex(8)) {}
+    : options(std::move(o)),
+      service(s),
+      instance_id(RandomHex(8)),
+      limiter(options.max_connections, options.max_connections_per_client) {}
 
 void ApiServer::Impl::Register(WsSession* s, std::weak_ptr<WsSession> w) {
   std::lock_guard<std::mutex> lock(registry_mutex);
@@ -101,19 +156,57 @@ void ApiServer::Impl::StartAccept() {
 void ApiServer::Impl::OnAccept(beast::error_code ec, tcp::socket socket) {
   if (shutting_down || !acceptor.is_open()) return;
   if (!ec) {
-    beast::error_code ignored;
-    socket.set_option(tcp::no_delay(true), ignored);  // small frames leave at once (no Nagle delay)
-    if (options.socket_send_buffer_bytes > 0) {
-      socket.set_option(net::socket_base::send_buffer_size(options.socket_send_buffer_bytes),
-                        ignored);
-    }
-    if (ConnectionCount() >= options.max_connections) {
-      socket.close(ignored);
-    } else {
-      std::make_shared<HttpSession>(std::move(socket), *this)->Run();
+    try {
+      Admit(std::move(socket));
+    } catch (const std::exception& e) {
+      NoteException("accept", e.what());
+    } catch (...) {
+      NoteException("accept", "unknown exception");
     }
   }
-  StartAccept();
+  StartAccept();  // always re-armed: nothing a connection does stops the accept loop
+}
+
+void ApiServer::Impl::Admit(tcp::socket socket) {
+  beast::error_code ec;
+  const tcp::endpoint peer = socket.remote_endpoint(ec);
+  if (ec) return;  // already gone
+  ConnectionLimiter::Verdict verdict;
+  ConnectionLimiter::Slot slot = limiter.TryAcquire(peer.address(), &verdict);
+  if (!slot) {
+    ++connections_refused;
+    return Refuse(std::move(socket), verdict == ConnectionLimiter::Verdict::kServerFull
+                                         ? "too many connections"
+                                         : "too many connections from this client");
+  }
+  socket.set_option(tcp::no_delay(true), ec);  // small frames leave at once (no Nagle delay)
+  if (options.socket_send_buffer_bytes > 0) {
+    socket.set_option(net::socket_base::send_buffer_size(options.socket_send_buffer_bytes), ec);
+  }
+  std::make_shared<HttpSession>(std::move(socket), *this, std::move(slot))->Run();
+}
+
+void ApiServer::Impl::Refuse(tcp::socket socket, const std::string& message) {
+  if (rejections_in_flight >= options.max_rejections_in_flight) {
+    beast::error_code ignored;
+    socket.close(ignored);  // a flood: no answer, but no cost either
+    return;
+  }
+  const long retry_after = std::max(1L, std::lround(options.retry_after_s));
+  const std::string body = ErrorBody({"backend_unavailable", message, ""});
+  std::string response = "HTTP/1.1 503 Service Unavailable\r\nServer: safefall/" SAFEFALL_VERSION
+                         "\r\nContent-Type: application/json\r\nCache-Control: no-store\r\n"
+                         "Retry-After: " +
+                         std::to_string(retry_after) +
+                         "\r\nConnection: close\r\nContent-Length: " + std::to_string(body.size()) +
+                         "\r\n\r\n" + body;
+  std::make_shared<Rejection>(std::move(socket), std::move(response), &rejections_in_flight)
+      ->Start();
+}
+
+void ApiServer::Impl::NoteException(const char* where, const char* what) {
+  ++exceptions_caught;
+  std::fprintf(stderr, "safefall: exception while serving a connection (%s): %s\n", where, what);
 }
 
 void ApiServer::Impl::OnSnapshot() {
@@ -268,7 +361,19 @@ bool ApiServer::Listen(std::string* error) {
 std::uint16_t ApiServer::port() const { return impl_->bound_port; }
 
 void ApiServer::Run() {
-  impl_->ioc.run();
+  // The sessions catch what their own code throws; this is the last line: an exception out of
+  // a handler (e.g. from inside Beast) ends that handler's connection, not the server. run()
+  // may be called again after a handler threw.
+  for (;;) {
+    try {
+      impl_->ioc.run();
+      break;
+    } catch (const std::exception& e) {
+      impl_->NoteException("io", e.what());
+    } catch (...) {
+      impl_->NoteException("io", "unknown exception");
+    }
+  }
   impl_->ioc.restart();
 }
 
@@ -288,6 +393,8 @@ ServerStats ApiServer::Stats() const {
   st.state_frames_sent = impl_->state_frames_sent;
   st.state_frames_replaced = impl_->state_frames_replaced;
   st.ws_closed_slow = impl_->ws_closed_slow;
+  st.connections_refused = impl_->connections_refused;
+  st.exceptions_caught = impl_->exceptions_caught;
   return st;
 }
 

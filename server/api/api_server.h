@@ -13,8 +13,10 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "server/api/api_service.h"
 #include "server/common/build_paths.h"
@@ -34,17 +36,25 @@ struct ApiServerOptions {
   std::size_t ws_message_max_bytes = 64 * 1024;     // → close 1009 beyond
   std::size_t ws_reliable_max_bytes = 1024 * 1024;  // queued replies/events → close 1008 beyond
   std::size_t ws_reliable_max_messages = 1024;
-  std::size_t max_connections = 256;
-  int socket_send_buffer_bytes = 128 * 1024;  // SO_SNDBUF of accepted sockets (0: OS default)
+  std::size_t max_connections = 256;            // → 503 + Retry-After beyond
+  std::size_t max_connections_per_client = 64;  // per IPv4 address / IPv6 /64 → 503 beyond
+  std::size_t max_rejections_in_flight = 64;    // 503s being written; beyond: closed at once
+  double retry_after_s = 2.0;                   // Retry-After of those 503s
+  int socket_send_buffer_bytes = 128 * 1024;    // SO_SNDBUF of accepted sockets (0: OS default)
 
   // Timeouts.
-  double http_idle_timeout_s = 30.0;  // a request must arrive within this
+  double http_header_timeout_s = 5.0;  // request line + headers within this of their start
+  double http_idle_timeout_s = 30.0;   // keep-alive idle between requests; body after header
   double ws_handshake_timeout_s = 10.0;
   double ws_idle_timeout_s = 60.0;         // ping after half of it, close after all of it
   double ws_write_stall_timeout_s = 30.0;  // no write progress for this long → close
   double shutdown_grace_s = 3.0;           // then every connection is closed hard
 
   double default_stream_rate_hz = 30.0;  // state frames before the client subscribes
+
+  // Tests only: called with ("http", target) before each HTTP request is routed and with
+  // ("ws", message) before each WebSocket message is handled; it may throw (fault injection).
+  std::function<void(std::string_view where, std::string_view what)> fault_hook;
 };
 
 // Counters for tests and the benchmark (thread-safe).
@@ -55,6 +65,8 @@ struct ServerStats {
   std::uint64_t state_frames_sent = 0;
   std::uint64_t state_frames_replaced = 0;  // latest-only slot overwritten before it was sent
   std::uint64_t ws_closed_slow = 0;         // sessions closed for reliable-queue overflow/stall
+  std::uint64_t connections_refused = 0;    // over max_connections(_per_client): 503 or closed
+  std::uint64_t exceptions_caught = 0;      // thrown while serving a connection, answered 500
 };
 
 class ApiServer {

@@ -30,8 +30,12 @@ std::string ToString(beast::string_view s) { return std::string(s.data(), s.size
 
 }  // namespace
 
-HttpSession::HttpSession(tcp::socket&& socket, ApiServer::Impl& server)
-    : stream_(std::move(socket)), server_(server) {}
+HttpSession::HttpSession(tcp::socket&& socket, ApiServer::Impl& server,
+                         ConnectionLimiter::Slot slot)
+    : stream_(std::move(socket)),
+      server_(server),
+      slot_(std::move(slot)),
+      buffer_(RequestBufferLimit(server.options.header_limit_bytes)) {}
 
 HttpSession::~HttpSession() { server_.Unregister(this); }
 
@@ -44,42 +48,119 @@ void HttpSession::Run() {
 void HttpSession::DoRead() {
   if (close_after_ || server_.shutting_down) return DoClose();
   busy_ = false;
-  parser_.emplace();
-  parser_->body_limit(server_.options.body_limit_bytes);
-  parser_->header_limit(static_cast<std::uint32_t>(server_.options.header_limit_bytes));
+  // A keep-alive connection with nothing buffered may idle until its next request starts; the
+  // request line and headers then have the short header deadline, like a new connection's.
+  if (requests_ > 0 && buffer_.size() == 0) return WaitForRequest();
+  ReadHeader();
+}
+
+void HttpSession::WaitForRequest() {
+  stream_.expires_after(Seconds(server_.options.http_idle_timeout_s));
+  const std::size_t room = buffer_.max_size() - buffer_.size();
+  stream_.async_read_some(buffer_.prepare(room),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                            self->buffer_.commit(n);
+                            if (ec)
+                              return self->DoClose();  // closed by the client, idle timeout, reset
+                            self->ReadHeader();
+                          });
+}
+
+void HttpSession::ReadHeader() {
+  if (close_after_ || server_.shutting_down) return DoClose();
+  parser_.emplace(server_.options.header_limit_bytes, server_.options.body_limit_bytes);
+  stream_.expires_after(Seconds(server_.options.http_header_timeout_s));
+  http::async_read_header(stream_, buffer_, *parser_,
+                          beast::bind_front_handler(&HttpSession::OnHeader, shared_from_this()));
+}
+
+void HttpSession::OnHeader(beast::error_code ec, std::size_t /*bytes*/) {
+  if (ec) {
+    HandleReadError(ec);
+    return;
+  }
+  if (parser_->is_done()) return OnRead({}, 0);
   stream_.expires_after(Seconds(server_.options.http_idle_timeout_s));
   http::async_read(stream_, buffer_, *parser_,
                    beast::bind_front_handler(&HttpSession::OnRead, shared_from_this()));
 }
 
-void HttpSession::OnRead(beast::error_code ec, std::size_t /*bytes*/) {
-  if (ec == http::error::end_of_stream) return DoClose();
+bool HttpSession::HandleReadError(beast::error_code ec) {
+  if (!ec) return false;
+  if (ec == http::error::end_of_stream) {
+    DoClose();
+    return true;
+  }
   if (ec == net::error::operation_aborted || ec == beast::error::timeout) {
-    return stream_.close();
+    stream_.close();  // a timed-out tcp_stream has already closed the socket
+    return true;
   }
   busy_ = true;
   version_ = 11;
   keep_alive_ = false;
-  if (ec == http::error::body_limit) {
-    return SendError(
-        {"payload_too_large",
-         "the body exceeds " + std::to_string(server_.options.body_limit_bytes) + " bytes", ""},
-        /*close=*/true);
-  }
-  if (ec == http::error::header_limit) {
-    return SendError({"payload_too_large",
-                      "the request headers exceed " +
-                          std::to_string(server_.options.header_limit_bytes) + " bytes",
-                      ""},
-                     /*close=*/true, 431);
-  }
-  if (ec) {
-    if (ec.category() == http::make_error_code(http::error::bad_method).category()) {
-      return SendError({"bad_request", "malformed HTTP request: " + ec.message(), ""}, true);
+  const ApiServerOptions& o = server_.options;
+  bool body_limit = ec == http::error::body_limit;
+  bool header_limit = ec == http::error::header_limit;
+  if (ec == http::error::buffer_overflow) {
+    // A chunk line or the trailer did not fit into the bounded buffer (RequestBufferLimit).
+    if (parser_ && parser_->is_header_done() && OverflowIsChunkExtension(buffer_)) {
+      body_limit = true;
+    } else {
+      header_limit = true;
     }
-    return DoClose();  // connection reset, eof in the middle of a message, …
   }
-  Handle(parser_->release());
+  if (body_limit) {
+    SendError({"payload_too_large",
+               "the body (chunk data and chunk extensions) exceeds " +
+                   std::to_string(o.body_limit_bytes) + " bytes",
+               ""},
+              /*close=*/true);
+    return true;
+  }
+  if (header_limit) {
+    SendError({"payload_too_large",
+               "the request headers (and trailer fields) exceed " +
+                   std::to_string(o.header_limit_bytes) + " bytes",
+               ""},
+              /*close=*/true, 431);
+    return true;
+  }
+  if (ec.category() == http::make_error_code(http::error::bad_method).category()) {
+    SendError({"bad_request", "malformed HTTP request: " + ec.message(), ""}, true);
+    return true;
+  }
+  DoClose();  // connection reset, eof in the middle of a message, …
+  return true;
+}
+
+void HttpSession::OnRead(beast::error_code ec, std::size_t /*bytes*/) {
+  if (HandleReadError(ec)) return;
+  busy_ = true;
+  ++requests_;
+  HandleGuarded(parser_->release());
+}
+
+void HttpSession::HandleGuarded(Request request) {
+  // Whatever a handler throws ends this request with a 500 and this connection only.
+  const char* what = nullptr;
+  try {
+    if (server_.options.fault_hook) {
+      const auto target = request.target();
+      server_.options.fault_hook("http", std::string_view(target.data(), target.size()));
+    }
+    Handle(std::move(request));
+    return;
+  } catch (const std::exception& e) {
+    server_.NoteException("http", e.what());
+    what = "internal error";
+  } catch (...) {
+    server_.NoteException("http", "unknown exception");
+    what = "internal error";
+  }
+  if (response_ || closing_) return;  // the failure came after the response was started
+  busy_ = true;
+  keep_alive_ = false;
+  SendError({"internal_error", what, ""}, /*close=*/true);
 }
 
 void HttpSession::Handle(Request request) {
@@ -117,12 +198,10 @@ void HttpSession::Upgrade(Request request, const std::string& path) {
   if (server_.shutting_down) {
     return SendError({"backend_unavailable", "the server is shutting down", ""});
   }
-  if (server_.ConnectionCount() > o.max_connections) {
-    return SendError({"backend_unavailable", "too many connections", ""});
-  }
   // The WebSocket has its own timeouts; the HTTP timer must not fire on it.
   stream_.expires_never();
-  auto ws = std::make_shared<WsSession>(stream_.release_socket(), server_, server_.NextSessionId());
+  auto ws = std::make_shared<WsSession>(stream_.release_socket(), server_, server_.NextSessionId(),
+                                        std::move(slot_));
   ws->Run(std::move(request));
 }
 

@@ -1,7 +1,12 @@
-// Internal to server/api: one HTTP/1.1 connection. Reads one request at a time (body ≤
-// body_limit_bytes → 413, headers ≤ header_limit_bytes → 431, whole request within
-// http_idle_timeout_s), routes /api/v1/* to ApiService, serves static files from the web root,
-// and hands WebSocket upgrades of /api/v1/ws (after the Origin and token checks) to WsSession.
+// Internal to server/api: one HTTP/1.1 connection. Reads one request at a time through the
+// BoundedRequestParser (header + trailer fields ≤ header_limit_bytes → 431, chunk data +
+// extensions ≤ body_limit_bytes → 413, other malformed input → 400; the read buffer is bounded
+// too). The request line and headers must arrive within http_header_timeout_s of the start of
+// the request; between requests a keep-alive connection may stay idle for http_idle_timeout_s;
+// a body must arrive within http_idle_timeout_s of its header. Routes /api/v1/* to ApiService,
+// serves static files from the web root, and hands WebSocket upgrades of /api/v1/ws (after the
+// Origin and token checks) to WsSession together with the connection's slot. An exception
+// thrown while a request is handled is answered with 500 and closes this connection only.
 #pragma once
 
 #include <array>
@@ -10,6 +15,8 @@
 #include <optional>
 #include <string>
 
+#include "server/api/connection_limiter.h"
+#include "server/api/request_parser.h"
 #include "server/api/server_context.h"
 
 namespace safefall {
@@ -19,7 +26,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   using Request = boost::beast::http::request<boost::beast::http::string_body>;
   using Response = boost::beast::http::response<boost::beast::http::string_body>;
 
-  HttpSession(tcp::socket&& socket, ApiServer::Impl& server);
+  HttpSession(tcp::socket&& socket, ApiServer::Impl& server, ConnectionLimiter::Slot slot);
   ~HttpSession();
   void Run();
   // Any thread: finish the response in progress (if any), then close.
@@ -28,8 +35,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
  private:
   void DoRead();
+  void WaitForRequest();
+  void ReadHeader();
+  void OnHeader(beast::error_code ec, std::size_t bytes);
   void OnRead(beast::error_code ec, std::size_t bytes);
+  // Answers a failed read (limits → 413/431, malformed → 400) or closes; true if it did.
+  bool HandleReadError(beast::error_code ec);
   void Handle(Request request);
+  void HandleGuarded(Request request);
   void HandleApi(const Request& request, const std::string& path);
   void HandleStatic(const Request& request, const std::string& path);
   void Upgrade(Request request, const std::string& path);
@@ -44,8 +57,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   beast::tcp_stream stream_;
   ApiServer::Impl& server_;
+  ConnectionLimiter::Slot slot_;
   beast::flat_buffer buffer_;
-  std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+  std::optional<BoundedRequestParser> parser_;
+  std::uint64_t requests_ = 0;  // completed on this connection
   std::shared_ptr<Response> response_;
   bool busy_ = false;         // a request is being handled or its response written
   bool close_after_ = false;  // shutdown requested

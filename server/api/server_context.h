@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "server/api/api_server.h"
+#include "server/api/connection_limiter.h"
 
 namespace safefall {
 
@@ -47,6 +48,10 @@ struct ApiServer::Impl {
   // On the I/O thread.
   void StartAccept();
   void OnAccept(beast::error_code ec, tcp::socket socket);
+  void Admit(tcp::socket socket);
+  void Refuse(tcp::socket socket, const std::string& message);  // 503 + Retry-After, close
+  // Records an exception caught while serving a connection (stderr + counter).
+  void NoteException(const char* where, const char* what);
   void OnSnapshot();  // a new snapshot was published: offer it to the due sessions
   void BroadcastEvent(std::shared_ptr<const std::string> frame);
   void BeginShutdown();
@@ -67,6 +72,11 @@ struct ApiServer::Impl {
   std::atomic<std::uint64_t> state_frames_sent{0};
   std::atomic<std::uint64_t> state_frames_replaced{0};
   std::atomic<std::uint64_t> ws_closed_slow{0};
+  std::atomic<std::uint64_t> connections_refused{0};
+  std::atomic<std::uint64_t> exceptions_caught{0};
+  std::atomic<std::size_t> rejections_in_flight{0};
+
+  ConnectionLimiter limiter;
 
   mutable std::mutex registry_mutex;
   std::unordered_map<WsSession*, std::weak_ptr<WsSession>> ws_sessions;

@@ -36,8 +36,12 @@ std::chrono::steady_clock::duration Seconds(double s) {
 
 }  // namespace
 
-WsSession::WsSession(tcp::socket&& socket, ApiServer::Impl& server, std::string session_id)
-    : ws_(std::move(socket)), server_(server), session_id_(std::move(session_id)) {}
+WsSession::WsSession(tcp::socket&& socket, ApiServer::Impl& server, std::string session_id,
+                     ConnectionLimiter::Slot slot)
+    : ws_(std::move(socket)),
+      server_(server),
+      session_id_(std::move(session_id)),
+      slot_(std::move(slot)) {}
 
 WsSession::~WsSession() { server_.Unregister(this); }
 
@@ -95,9 +99,23 @@ void WsSession::OnRead(beast::error_code ec, std::size_t /*bytes*/) {
   } else {
     const std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
-    HandleMessage(text);
+    HandleMessageGuarded(text);
   }
   DoRead();
+}
+
+void WsSession::HandleMessageGuarded(const std::string& text) {
+  try {
+    if (server_.options.fault_hook) server_.options.fault_hook("ws", text);
+    HandleMessage(text);
+    return;
+  } catch (const std::exception& e) {
+    server_.NoteException("ws", e.what());
+  } catch (...) {
+    server_.NoteException("ws", "unknown exception");
+  }
+  QueueReliable(
+      ReplyFrame(std::nullopt, ApiResult::Fail({"internal_error", "internal error", ""})));
 }
 
 void WsSession::HandleMessage(const std::string& text) {

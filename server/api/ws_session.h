@@ -3,7 +3,8 @@
 // Reads client ops (≤ ws_message_max_bytes, else Beast closes with 1009) and answers each with
 // an id'd reply; streams state frames at the subscribed rate through a latest-only slot (a slow
 // client gets fewer frames, never a queue); replies and events go through a bounded reliable
-// FIFO, and the session is closed with 1008 when it overflows or a write stalls. All state is
+// FIFO, and the session is closed with 1008 when it overflows or a write stalls. An exception
+// thrown while a message is handled is answered with an internal_error reply. All state is
 // on the connection's strand; other threads only post.
 #pragma once
 
@@ -23,7 +24,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
   using Clock = std::chrono::steady_clock;
 
-  WsSession(tcp::socket&& socket, ApiServer::Impl& server, std::string session_id);
+  WsSession(tcp::socket&& socket, ApiServer::Impl& server, std::string session_id,
+            ConnectionLimiter::Slot slot);
   ~WsSession();
 
   // Accepts the upgrade request (already checked for path, Origin and token).
@@ -46,6 +48,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void DoRead();
   void OnRead(beast::error_code ec, std::size_t bytes);
   void HandleMessage(const std::string& text);
+  void HandleMessageGuarded(const std::string& text);
   void QueueReliable(std::shared_ptr<const std::string> message);  // on the strand
   void SetRate(double rate_hz);
   void DoWrite();
@@ -55,6 +58,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   boost::beast::websocket::stream<beast::tcp_stream> ws_;
   ApiServer::Impl& server_;
   const std::string session_id_;
+  ConnectionLimiter::Slot slot_;
   beast::flat_buffer buffer_;
 
   bool open_ = false;  // handshake done, not closing

@@ -34,13 +34,22 @@ constexpr const char* kServeUsage =
     "  --web-root DIR      static files of the viewer (default: the source tree's web/)\n"
     "  --backend NAME      sim (default); nao and fake_nao are not available in this build\n"
     "  --profile NAME      ideal (default) or nao_hardware\n"
-    "  --max-trials N      trial results kept in memory, most recent first (default 100)\n"
+    "  --max-trials N      trial results kept, most recent first (default 100)\n"
+    "  --data DIR          where trial results are kept across restarts (SQLite, DIR/trials.db;\n"
+    "                      default $SAFEFALL_DATA_DIR, else $XDG_DATA_HOME/safefall, else\n"
+    "                      ~/.local/share/safefall); ':memory:' keeps them in memory only\n"
+    "  --max-trials-mb N   at most N MiB of stored trial results (default 256)\n"
     "  --trial-workers N   threads for POST /api/v1/trials (default 1)\n"
     "  --model-dir DIR     directory with scene.xml and nao.xml (default: models/nao)\n"
     "  --objects JSON|none objects of the live scene, e.g. '[{\"name\":\"vase\",\"x_m\":0.35,"
     "\"y_m\":0,\"radius_m\":0.06}]'\n"
     "                      (default: one cylinder 'object0' 0.35 m in front of the robot)\n"
     "  --paused            start with the simulation paused\n"
+    "  --max-connections N connections held at once, HTTP and WebSocket (default 256; 503 "
+    "beyond)\n"
+    "  --max-connections-per-client N\n"
+    "                      of those from one IPv4 address or IPv6 /64 (default 64)\n"
+    "  --header-timeout S  seconds for a request line + headers to arrive (default 5)\n"
     "  -h, --help          this text\n";
 
 constexpr const char* kDefaultObjects =
@@ -73,6 +82,8 @@ int RunServeCommand(int argc, char** argv) {
   long max_trials = static_cast<long>(TrialStore::kDefaultCapacity);
   long trial_workers = 1;
   bool paused = false;
+  std::string data_dir = DefaultDataDir();
+  long max_trials_mb = 256;
 
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
@@ -118,6 +129,29 @@ int RunServeCommand(int argc, char** argv) {
     } else if (name == "--trial-workers") {
       if (!ParseInt(value, 1, 64, &n)) return UsageError("--trial-workers must be 1-64");
       trial_workers = n;
+    } else if (name == "--data") {
+      if (value.empty()) return UsageError("--data needs a directory or :memory:");
+      data_dir = value;
+    } else if (name == "--max-trials-mb") {
+      if (!ParseInt(value, 1, 1000000, &n)) return UsageError("--max-trials-mb must be 1-1000000");
+      max_trials_mb = n;
+    } else if (name == "--max-connections") {
+      if (!ParseInt(value, 1, 100000, &n)) {
+        return UsageError("--max-connections must be an integer 1-100000");
+      }
+      server_options.max_connections = static_cast<std::size_t>(n);
+    } else if (name == "--max-connections-per-client") {
+      if (!ParseInt(value, 1, 100000, &n)) {
+        return UsageError("--max-connections-per-client must be an integer 1-100000");
+      }
+      server_options.max_connections_per_client = static_cast<std::size_t>(n);
+    } else if (name == "--header-timeout") {
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (value.empty() || end != value.c_str() + value.size() || !(v >= 0.1 && v <= 300)) {
+        return UsageError("--header-timeout must be a number of seconds in [0.1, 300]");
+      }
+      server_options.http_header_timeout_s = v;
     } else if (name == "--model-dir") {
       model_dir = value;
     } else if (name == "--objects") {
@@ -150,6 +184,25 @@ int RunServeCommand(int argc, char** argv) {
   }
 
   TrialStore store(static_cast<std::size_t>(max_trials));
+  if (data_dir != ":memory:") {
+    if (data_dir.empty()) {
+      return UsageError("no data directory: set HOME or pass --data DIR (or --data :memory:)");
+    }
+    TrialDbOptions db_options;
+    db_options.dir = data_dir;
+    db_options.max_trials = static_cast<std::size_t>(max_trials);
+    db_options.max_bytes = static_cast<std::size_t>(max_trials_mb) * 1024 * 1024;
+    std::unique_ptr<TrialDb> db = TrialDb::Open(db_options, &error);
+    if (!db) {
+      std::fprintf(stderr, "safefall serve: %s\n", error.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "safefall serve: trials in %s (%zu stored)\n", db->path().c_str(),
+                 db->Count());
+    store.AttachDatabase(std::move(db),
+                         {[](const TrialResult& r) { return DumpJson(TrialSummaryToJson(r)); },
+                          [](const TrialResult& r) { return DumpJson(ToJson(r)); }});
+  }
   LiveSessionOptions live_options;
   live_options.sim.model_dir = model_dir;
   live_options.sim.profile = profile;

@@ -429,7 +429,7 @@ TEST(HttpSecurity, HelperFunctions) {
 
 TEST(HttpTimeouts, IdleConnectionIsClosed) {
   ApiServerOptions options;
-  options.http_idle_timeout_s = 0.5;
+  options.http_header_timeout_s = 0.5;
   TestServer server(options);
   ASSERT_TRUE(server.ok());
   net::io_context ioc;
