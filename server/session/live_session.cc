@@ -126,6 +126,7 @@ void LiveSession::SetObjects(std::vector<ObjectSpec> objects, Done done) {
         if (sim.SetObjects(objects, &out.error)) {
           out.error = {};
           model_dirty_ = true;
+          EmitReset("objects");  // the scene was rebuilt: the robot starts over
         }
       },
       std::move(done));
@@ -137,6 +138,7 @@ void LiveSession::SetProfile(Profile profile, Done done) {
         if (sim.SetProfile(profile, &out.error)) {
           out.error = {};
           model_dirty_ = true;
+          EmitReset("profile");
         }
       },
       std::move(done));
@@ -161,7 +163,7 @@ void LiveSession::Control(SimCommand command, Done done) {
               return;
             }
             for (int i = 0; i < command.steps; ++i) {
-              sim.StepControl();
+              if (!sim.StepControl()) EmitReset("sim_diverged");
               CollectFinishedTrial();
             }
             {
@@ -286,7 +288,9 @@ void LiveSession::StepToWallClock() {
   bool diverged = false;
   while (sim_->time_s() + 0.5 * period_s <= target_s) {
     if (!sim_->StepControl()) {
-      diverged = true;  // the simulation reset itself; its clock jumped
+      diverged = true;         // the simulation reset itself; its clock jumped
+      CollectFinishedTrial();  // a push trial ended by the divergence (diverged: true)
+      EmitReset("sim_diverged");
       break;
     }
     ++steps;
@@ -325,7 +329,7 @@ void LiveSession::Publish() {
   snapshot->backend = options_.backend;
   const FallPhase phase = snapshot->controller_status.phase;
   if (phase == FallPhase::kFallen && last_phase_ != FallPhase::kFallen && !sim_reported_fallen_) {
-    Emit(SessionEvent{snapshot->time_s, "fallen", "", 0, 0});
+    Emit(SessionEvent{snapshot->time_s, "fallen", "", 0, 0, {}});
   }
   last_phase_ = phase;
   {
@@ -345,17 +349,24 @@ void LiveSession::CollectFinishedTrial() {
   result->source = "live";
   const double t_s = sim_->time_s();
   std::shared_ptr<const TrialResult> stored = store_->Add(std::move(*result));
-  Emit(SessionEvent{t_s, "trial_done", "", stored->id, 0});
+  Emit(SessionEvent{t_s, "trial_done", "", stored->id, 0, {}});
 }
 
 void LiveSession::OnSimEvent(const TrialEvent& event) {
   if (event.event == "trial_done") return;  // re-emitted with its store id by CollectFinishedTrial
   if (event.event == "fallen") sim_reported_fallen_ = true;
-  if (event.event == "reset" || event.event == "push_started" || event.event == "sim_diverged") {
+  if (event.event == "reset") return EmitReset("request");  // the only reset the sim reports
+  if (event.event == "push_started" || event.event == "sim_diverged") {
     sim_reported_fallen_ = false;
     last_phase_ = FallPhase::kBalancing;
   }
-  Emit(SessionEvent{event.t_s, event.event, event.detail, 0, 0});
+  Emit(SessionEvent{event.t_s, event.event, event.detail, 0, 0, {}});
+}
+
+void LiveSession::EmitReset(const char* cause) {
+  sim_reported_fallen_ = false;
+  last_phase_ = FallPhase::kBalancing;
+  Emit(SessionEvent{sim_->time_s(), "reset", sim_->pose(), 0, 0, cause});
 }
 
 void LiveSession::Emit(SessionEvent event) {

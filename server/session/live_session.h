@@ -124,6 +124,9 @@ class LiveSession {
   void CollectFinishedTrial();
   void OnSimEvent(const TrialEvent& event);
   void Emit(SessionEvent event);
+  // The live simulation's clock restarted: the "reset" event with what caused it (request,
+  // objects, profile, sim_diverged). Loop thread.
+  void EmitReset(const char* cause);
   void UpdateConfigCopy();
 
   const LiveSessionOptions options_;

@@ -50,6 +50,7 @@ struct SessionEvent {
   std::string detail;  // free text, may be empty
   int trial_id = 0;    // trial_done: id in the trial store
   int push_id = 0;     // push_started: the push's id, when known
+  std::string cause;   // reset: request | objects | profile | sim_diverged
 };
 
 }  // namespace safefall

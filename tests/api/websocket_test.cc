@@ -156,6 +156,39 @@ TEST_F(WebSocket, EventsAreBroadcast) {
   ASSERT_TRUE(a.Call(4, "reset", {{"pose", "stand"}}));
 }
 
+// Every reset of the live simulation (its clock jumps back) is announced with its cause: a
+// reset request, a new object list, a new profile.
+TEST_F(WebSocket, ResetsFromObjectsAndProfileChangesAreAnnouncedWithTheirCause) {
+  WsClient ws;
+  ASSERT_EQ(ws.Connect(port()), 101);
+  ASSERT_TRUE(ws.Call(1, "subscribe", {{"rate_hz", 0}}));
+  const auto reset_cause = [&ws](const char* cause) {
+    return ws.ReadUntil(
+        [cause](const json& j) {
+          return IsType(j, "event") && j["event"] == "reset" && j.value("cause", "") == cause;
+        },
+        10s);
+  };
+  const json objects = Get(port(), "/api/v1/objects").Json();
+  ASSERT_EQ(Put(port(), "/api/v1/objects", objects.dump()).status, 200);
+  const auto by_objects = reset_cause("objects");
+  ASSERT_TRUE(by_objects) << "PUT /objects reset the simulation without a reset event";
+  EXPECT_EQ((*by_objects)["detail"], "stand");
+  EXPECT_LT((*by_objects)["t"].get<double>(), 0.05);  // the clock restarted
+  ASSERT_EQ(Put(port(), "/api/v1/profile", R"({"profile":"ideal"})").status, 200);
+  EXPECT_TRUE(reset_cause("profile")) << "PUT /profile reset without a reset event";
+  ASSERT_EQ(Post(port(), "/api/v1/reset", R"({"pose":"stand"})").status, 200);
+  EXPECT_TRUE(reset_cause("request"));
+  // A rejected object list changes nothing and announces nothing.
+  ASSERT_EQ(Put(port(), "/api/v1/objects", R"({"objects":[{"name":"x"}]})").status, 400);
+  bool reset_seen = false;
+  const auto is_reset = [](const json& j) { return IsType(j, "event") && j["event"] == "reset"; };
+  ASSERT_TRUE(ws.SendJson({{"id", 2}, {"op", "subscribe"}, {"rate_hz", 0}}));
+  ASSERT_TRUE(ws.ReadUntil([](const json& j) { return IsType(j, "reply") && j["id"] == 2; }, 5s,
+                           [&](const json& j) { reset_seen = reset_seen || is_reset(j); }));
+  EXPECT_FALSE(reset_seen || ws.ReadUntil(is_reset, 500ms));
+}
+
 TEST_F(WebSocket, MalformedMessagesGetErrorRepliesAndTheConnectionStays) {
   WsClient ws;
   ASSERT_EQ(ws.Connect(port()), 101);
