@@ -35,10 +35,12 @@ namespace safefall {
 // extension forbidden for a rejected Origin).
 using ApiError = SimError;
 
-// The documented ranges (docs/api.md *Limits*).
+// The documented ranges (docs/api.md *Limits*; the push ranges are what a 5.3 kg NAO can meet,
+// docs/api.md *Physical limits*).
 struct ValidationLimits {
-  double max_force_N = 500.0;
-  double max_push_duration_s = 5.0;
+  double max_force_N = 250.0;          // ≈ 5× the robot's weight: a hard adult shove
+  double max_push_duration_s = 5.0;    // a steady actuator push
+  double max_push_impulse_Ns = 100.0;  // force_N × duration_s
   double max_abs_heading_deg = 180.0;
   double min_push_height_m = 0.0;  // exclusive
   double max_push_height_m = 1.0;

@@ -167,6 +167,13 @@ bool ParsePushAt(const json& j, const Path& path, PushSpec* out, ApiError* error
   if (!ReadNumber(*v, path.Child("duration_s"), 0.0, L.max_push_duration_s, &p.duration_s, error)) {
     return false;
   }
+  if (p.force_N * p.duration_s > L.max_push_impulse_Ns) {
+    return Fail(error, path.Child("duration_s"),
+                path.Name() + ".force_N × " + path.Name() +
+                    ".duration_s (the impulse) must be at " + "most " +
+                    std::to_string(static_cast<int>(L.max_push_impulse_Ns)) +
+                    " N·s (docs/api.md Physical limits)");
+  }
   if ((v = Find(j, "body")) && !ReadName(*v, path.Child("body"), &p.body, error)) return false;
   if ((v = Find(j, "height_m"))) {
     double h;

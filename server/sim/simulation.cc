@@ -5,6 +5,7 @@
 #include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
 #include "server/sim/mujoco_world.h"
+#include "server/sim/physical_guard.h"
 #include "server/sim/sim_robot.h"
 #include "server/sim/trial_recorder.h"
 
@@ -16,6 +17,7 @@ struct Simulation::Impl {
   std::unique_ptr<MujocoWorld> world;
   std::unique_ptr<SimRobot> robot;
   std::unique_ptr<FallController> controller;
+  std::optional<TrialResult> diverged_trial;  // a trial ended by divergence, until taken
   std::string pose = "stand";
   std::uint64_t seed = 0;
   JointVector q_hold_rad{};
@@ -33,6 +35,14 @@ struct Simulation::Impl {
   void Emit(const std::string& event, const std::string& detail = {}) {
     recorder.AddEvent(world->time_s(), event, detail);
     if (sink) sink(TrialEvent{world->time_s(), event, detail});
+  }
+  // The physics left the plausible: the trial is marked diverged, then the world is reset
+  // (the live session announces that reset with its cause).
+  void Diverged(const std::string& why) {
+    recorder.MarkDiverged(world->time_s());
+    diverged_trial = recorder.Take();  // kept across the reset: the trial reports diverged
+    if (sink) sink(TrialEvent{world->time_s(), "sim_diverged", why});
+    ResetWorld();
   }
   const GroundTruth* Truth() { return robot->ReadGroundTruth(truth) ? &truth : nullptr; }
   void ResetWorld() {
@@ -92,6 +102,7 @@ bool Simulation::Reset(const std::string& pose, std::uint64_t seed, SimError* er
   }
   impl_->pose = pose;
   impl_->seed = seed;
+  impl_->diverged_trial.reset();
   impl_->ResetWorld();
   impl_->Emit("reset", pose);
   return true;
@@ -124,7 +135,11 @@ bool Simulation::SetProfile(const Profile& profile, SimError* error) {
     return false;
   }
   std::string message;
-  return impl_->Rebuild(impl_->options.objects, profile, &message);
+  if (!impl_->Rebuild(impl_->options.objects, profile, &message)) {
+    *error = {"bad_request", message, "profile"};
+    return false;
+  }
+  return true;
 }
 
 int Simulation::Push(const PushSpec& push, SimError* error) {
@@ -178,11 +193,14 @@ bool Simulation::StepControl() {
   for (int i = 0; i < s.steps_per_control; ++i) {
     s.robot->ApplyDueCommands();
     if (!s.world->Step()) {
-      s.recorder.MarkDiverged(s.world->time_s());
-      if (s.sink) s.sink(TrialEvent{s.world->time_s(), "sim_diverged", s.pose});
-      s.ResetWorld();
+      s.Diverged("physics: MuJoCo reported a warning or a non-finite state");
       return false;
     }
+  }
+  // A state no NAO reaches (flung across the room, absurd speeds) is divergence too.
+  if (std::string why = NonPhysicalReason(*s.world); !why.empty()) {
+    s.Diverged(why);
+    return false;
   }
   const bool was_active = s.recorder.active();
   s.recorder.Tick(*s.world, s.controller->state(), status, s.world->push().active);
@@ -210,10 +228,14 @@ const std::vector<ObjectSpec>& Simulation::objects() const { return impl_->scene
 const Profile& Simulation::profile() const { return impl_->options.profile; }
 const std::string& Simulation::pose() const { return impl_->pose; }
 bool Simulation::TrialActive() const { return impl_->recorder.active(); }
-bool Simulation::TrialFinished() const { return impl_->recorder.finished(); }
+bool Simulation::TrialFinished() const {
+  return impl_->diverged_trial.has_value() || impl_->recorder.finished();
+}
 
 std::optional<TrialResult> Simulation::TakeFinishedTrial() {
-  auto r = impl_->recorder.Take();
+  std::optional<TrialResult> r = std::move(impl_->diverged_trial);
+  impl_->diverged_trial.reset();
+  if (!r) r = impl_->recorder.Take();
   if (r) r->source = "live";
   return r;
 }

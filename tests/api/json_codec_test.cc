@@ -39,7 +39,13 @@ TEST(JsonCodec, PushMatchesContractMessage) {
   ASSERT_FALSE(ParsePush(Body(R"({"heading_deg":0,"force_N":501,"duration_s":0.1})"), &p, &e));
   EXPECT_EQ(e.code, "bad_request");
   EXPECT_EQ(e.field, "force_N");
-  EXPECT_EQ(e.message, "push.force_N must be a finite number in [0, 500]");
+  EXPECT_EQ(e.message, "push.force_N must be a finite number in [0, 250]");
+  // The impulse a NAO can meet (docs/api.md Physical limits): 100 N·s.
+  ASSERT_FALSE(ParsePush(Body(R"({"heading_deg":0,"force_N":250,"duration_s":0.5})"), &p, &e));
+  EXPECT_EQ(e.field, "duration_s");
+  EXPECT_NE(e.message.find("100 N·s"), std::string::npos) << e.message;
+  EXPECT_TRUE(ParsePush(Body(R"({"heading_deg":0,"force_N":40,"duration_s":2.0})"), &p, &e))
+      << e.message;
   ASSERT_TRUE(ParsePush(Body(R"({"heading_deg":90,"force_N":20,"duration_s":0.1,
                                  "body":"torso","height_m":0.3,"release_on_trigger":true})"),
                         &p, &e))
