@@ -14,8 +14,23 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(SQLite3 REQUIRED)  # trial persistence (server/session/trial_db.h)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
+
+# Sanitizer builds (scripts/test --sanitize, each in its own build directory):
+# -DSAFEFALL_SANITIZE=address,undefined or =thread; -DSAFEFALL_FUZZ=ON adds the libFuzzer
+# harnesses (tests/fuzz, clang).
+set(SAFEFALL_SANITIZE "" CACHE STRING "sanitizers for every target: address,undefined | thread")
+option(SAFEFALL_FUZZ "build the libFuzzer harnesses (clang)" OFF)
+if(SAFEFALL_SANITIZE)
+  add_compile_options(-fsanitize=${SAFEFALL_SANITIZE} -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SAFEFALL_SANITIZE})
+endif()
+if(SAFEFALL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings as errors on our own code only (applied per target below).
 set(SAFEFALL_WARNINGS -Wall -Wextra -Wpedantic -Werror)
@@ -56,7 +71,8 @@ safefall_library(safefall_controller DIRS controller controller/estimation contr
 # gain from -O3's unrolling and vectorisation (docs/performance.md); the rest stays at the build
 # type's level. Debug builds keep -O0.
 foreach(lib safefall_solver safefall_controller)
-  target_compile_options(${lib} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3 -Wno-restrict>)
+  target_compile_options(${lib} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 endforeach()
 # The checkout's data paths, in one generated file (server/common/build_paths.h).
 configure_file("${CMAKE_SOURCE_DIR}/server/common/build_paths.cc.in"
@@ -66,7 +82,7 @@ target_include_directories(safefall_paths PUBLIC ${CMAKE_SOURCE_DIR})
 safefall_library(safefall_sim DIRS server/sim
   LIBS safefall_controller safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
 safefall_library(safefall_session DIRS server/session
-  LIBS safefall_sim)
+  LIBS safefall_sim SQLite::SQLite3)
 safefall_library(safefall_api DIRS server/api
   LIBS safefall_session Boost::boost)
 # The OpenAPI document (GET /api/v1/openapi.json) is kept once, as JSON; the build embeds it.
@@ -90,6 +106,9 @@ target_link_libraries(safefall PRIVATE safefall_app)
 
 enable_testing()
 add_subdirectory(tests)
+if(SAFEFALL_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()

@@ -25,7 +25,9 @@ function(safefall_test_dir name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  # Servers started by tests keep trials in memory unless a test passes its own --data DIR.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "SAFEFALL_DATA_DIR=:memory:")
 endfunction()
 
 safefall_test_dir(models_tests DIR models LIBS safefall_sim)
@@ -40,3 +42,9 @@ safefall_test_dir(scenario_tests DIR scenarios LIBS safefall_api TIMEOUT 900)
 
 # Python client tests and examples (clients/python), through Debian's python3.
 add_subdirectory(python)
+
+# The soak (scripts/soak): one minute of clients connecting, reading, stalling and vanishing,
+# pushes, object edits and trials; fails on RSS or descriptor growth and on server errors.
+add_test(NAME soak_1min COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/soak --minutes 1
+  --bin $<TARGET_FILE:safefall>)
+set_tests_properties(soak_1min PROPERTIES TIMEOUT 400 LABELS soak)

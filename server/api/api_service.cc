@@ -52,6 +52,12 @@ ApiResult ApiService::CurrentProfile() const {
 
 ApiResult ApiService::Trials(bool full, std::size_t limit) const {
   json list = json::array();
+  if (store_->persistent()) {  // across restarts: the stored encodings
+    for (const std::string& text : store_->ListEncoded(full, limit)) {
+      list.push_back(json::parse(text, nullptr, /*allow_exceptions=*/false));
+    }
+    return ApiResult::Ok(json{{"trials", std::move(list)}});
+  }
   for (const auto& r : store_->List()) {
     if (list.size() >= limit) break;
     list.push_back(full ? ToJson(*r) : TrialSummaryToJson(*r));
@@ -64,6 +70,12 @@ ApiResult ApiService::Trial(std::string_view id) const {
   const auto [end, ec] = std::from_chars(id.data(), id.data() + id.size(), value);
   if (id.empty() || ec != std::errc() || end != id.data() + id.size() || value <= 0) {
     return ApiResult::Fail({"not_found", "no trial with id '" + std::string(id) + "'", "id"});
+  }
+  if (store_->persistent()) {
+    const std::optional<std::string> text = store_->GetEncoded(value);
+    if (text) return ApiResult::Ok(json::parse(*text, nullptr, /*allow_exceptions=*/false));
+    return ApiResult::Fail(
+        {"not_found", "no trial " + std::to_string(value) + " (unknown or dropped)", "id"});
   }
   auto r = store_->Get(value);
   if (!r) {

@@ -45,7 +45,9 @@ export async function startServer({ port, extraArgs = [], timeout_ms = 60000 } =
     throw new Error(`server binary not found: ${serverBin} (build it, or set SAFEFALL_BIN)`);
   }
   const p = port ?? (await freePort());
-  const args = ['serve', '--host', '127.0.0.1', '--port', String(p), '--web-root', webRoot, ...extraArgs];
+  // Trials in memory unless the test names its own (temporary) --data: never the user's data dir.
+  const data = extraArgs.includes('--data') ? [] : ['--data', ':memory:'];
+  const args = ['serve', '--host', '127.0.0.1', '--port', String(p), '--web-root', webRoot, ...data, ...extraArgs];
   const proc = spawn(serverBin, args, { cwd: repoRoot, stdio: ['ignore', 'pipe', 'pipe'] });
   let log = '';
   proc.stdout.on('data', (d) => { log += d; });
