@@ -1,12 +1,14 @@
 // WebSocket load benchmark (built, not run as a test): the whole server in this process on a
-// loopback port, 32 clients streaming at 60 Hz, 8 stalled clients (subscribed at 120 Hz, never
-// reading), and one commanding client measuring command round trips.
+// loopback port, 100 clients streaming at 60 Hz, 8 stalled clients (subscribed at 120 Hz, never
+// reading), and one commanding client measuring command round trips. Targets (docs/
+// performance.md): live real-time factor ≥ 0.98, ≥ 95 % of the subscribed frames for every
+// reader, command round trip p99 ≤ 5 ms.
 //
 // Reports: the live simulation's real-time factor, the fraction of the subscribed frames each
 // reading client received, command round trip p50/p99, bytes per state frame, server-side
 // bytes buffered by the worst session.
 //
-// usage: ws_bench [--seconds 20] [--readers 32] [--stalled 8] [--rate 60] [--command-hz 20]
+// usage: ws_bench [--seconds 20] [--readers 100] [--stalled 8] [--rate 60] [--command-hz 20]
 // clang-format off
 #include <utility>  // first: Boost 1.74 asio/awaitable.hpp uses std::exchange without it
 // clang-format on
@@ -42,7 +44,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Config {
   double seconds = 20.0;
-  int readers = 32;
+  int readers = 100;
   int stalled = 8;
   double rate_hz = 60.0;
   double command_hz = 20.0;
@@ -147,6 +149,9 @@ int main(int argc, char** argv) {
   safefall::ApiService service(safefall::ApiServiceOptions{}, live.get(), &store, &runner);
   safefall::ApiServerOptions server_options;
   server_options.port = 0;
+  // Every client here comes from 127.0.0.1: lift the per-client cap (a lab's viewers come from
+  // many hosts; the total stays at the default 256).
+  server_options.max_connections_per_client = server_options.max_connections;
   safefall::ApiServer server(server_options, &service);
   if (!server.Listen(&error)) {
     std::fprintf(stderr, "Listen: %s\n", error.c_str());
@@ -271,6 +276,10 @@ int main(int argc, char** argv) {
               max_buffered, static_cast<unsigned long long>(sstats.state_frames_replaced),
               static_cast<unsigned long long>(sstats.ws_closed_slow));
   std::printf("  reader failures              %d\n", failed);
+  const bool met = sim_s / wall_s >= 0.98 && fractions.front() >= 0.95 &&
+                   Percentile(rtt_ms, 0.99) <= 5.0 && failed == 0;
+  std::printf("  targets (rtf >= 0.98, every reader >= 95 %%, p99 <= 5 ms): %s\n",
+              met ? "met" : "NOT met");
   std::printf(
       "{\"rtf\":%.4f,\"frames_min\":%.4f,\"frames_median\":%.4f,\"rtt_p50_ms\":%.3f,"
       "\"rtt_p99_ms\":%.3f,\"bytes_per_frame\":%.0f,\"max_buffered_bytes\":%zu}\n",
