@@ -161,8 +161,15 @@ TEST(ConnectionLimits, FullServerAnswers503AndRecoversAfterTheHeaderDeadline) {
     std::this_thread::sleep_for(100ms);
   }
   EXPECT_EQ(status, 200);
+  // Every one of the idle sockets is closed by its header deadline (they expire together;
+  // the first freed slot already served the request above).
   int closed = 0;
-  for (auto& c : crowds) closed += c->ClosedByServer();
+  while (std::chrono::steady_clock::now() - t0 < 15s) {
+    closed = 0;
+    for (auto& c : crowds) closed += c->ClosedByServer();
+    if (closed == 64) break;
+    std::this_thread::sleep_for(200ms);
+  }
   EXPECT_EQ(closed, 64);
 }
 

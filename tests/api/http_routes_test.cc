@@ -254,7 +254,7 @@ TEST_F(HttpRoutes, ErrorCodes) {
       Post(port(), "/api/v1/push", R"({"heading_deg":0,"force_N":900,"duration_s":1})");
   EXPECT_EQ(bad.status, 400);
   EXPECT_EQ(bad.Json()["error"]["field"], "force_N");
-  EXPECT_EQ(bad.Json()["error"]["message"], "push.force_N must be a finite number in [0, 500]");
+  EXPECT_EQ(bad.Json()["error"]["message"], "push.force_N must be a finite number in [0, 250]");
   EXPECT_EQ(Get(port(), "/api/v1/trials/424242").ErrorCode(), "not_found");
 }
 
