@@ -89,7 +89,7 @@ void LiveSession::Enqueue(Command run, Done done) {
 
 void LiveSession::Reset(std::string pose, std::uint64_t seed, Done done) {
   Enqueue(
-      [this, pose = std::move(pose), seed](Simulation& sim, CommandOutcome& out) {
+      [pose = std::move(pose), seed](Simulation& sim, CommandOutcome& out) {
         if (sim.Reset(pose, seed, &out.error)) out.error = {};
       },
       std::move(done));

@@ -32,8 +32,8 @@ void FuzzHttp(const std::string& input) {
   boost::asio::io_context ioc;
   beast::test::stream remote(ioc), local(ioc);
   local.connect(remote);
-  remote.append(input);
-  remote.close();  // EOF after the input
+  local.append(input);  // what `local` (the server side) reads
+  remote.close();       // then EOF
   beast::flat_buffer buffer(safefall::RequestBufferLimit(kHeaderLimit));
   for (int i = 0; i < 64; ++i) {
     safefall::BoundedRequestParser parser(kHeaderLimit, kBodyLimit);
@@ -57,11 +57,11 @@ void FuzzWebSocket(const std::string& input) {
   beast::test::stream remote(ioc);
   websocket::stream<beast::test::stream> ws(ioc);
   ws.next_layer().connect(remote);
-  remote.append(
+  ws.next_layer().append(
       "GET /api/v1/ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
       "Connection: upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
       "Sec-WebSocket-Version: 13\r\n\r\n");
-  remote.append(input);
+  ws.next_layer().append(input);
   remote.close();
   ws.read_message_max(64 * 1024);
   ws.auto_fragment(false);
