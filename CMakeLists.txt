@@ -63,8 +63,11 @@ configure_file("${CMAKE_SOURCE_DIR}/server/common/build_paths.cc.in"
   "${CMAKE_BINARY_DIR}/generated/build_paths.cc" @ONLY)
 add_library(safefall_paths STATIC "${CMAKE_BINARY_DIR}/generated/build_paths.cc")
 target_include_directories(safefall_paths PUBLIC ${CMAKE_SOURCE_DIR})
+# The backend seam: what the live session needs from any robot (server/backend/live_backend.h).
+safefall_library(safefall_backend DIRS server/backend
+  LIBS safefall_controller)
 safefall_library(safefall_sim DIRS server/sim
-  LIBS safefall_controller safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
+  LIBS safefall_backend safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
 safefall_library(safefall_session DIRS server/session
   LIBS safefall_sim)
 safefall_library(safefall_api DIRS server/api

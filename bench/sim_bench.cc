@@ -83,7 +83,7 @@ void BM_Trial(benchmark::State& state, const char* strategy) {
   long steps = 0;
   for (auto _ : state) {
     TrialResult result;
-    SimError err;
+    ApiError err;
     if (!RunTrialOn(*sim, request, &result, &err)) {
       state.SkipWithError(err.message.c_str());
       return;
@@ -178,7 +178,7 @@ void BM_TrialVsReplay(benchmark::State& state, const char* strategy) {
   InputTrace trace;
   {
     TrialResult result;
-    SimError err;
+    ApiError err;
     g_trace = &trace;
     mjcb_control = RecordStepInputs;
     const bool ok = RunTrialOn(*sim, request, &result, &err);
@@ -203,7 +203,7 @@ void BM_TrialVsReplay(benchmark::State& state, const char* strategy) {
   std::vector<double> ratios;
   for (auto _ : state) {
     TrialResult result;
-    SimError err;
+    ApiError err;
     const double t0 = ThreadCpuSeconds();
     if (!RunTrialOn(*sim, request, &result, &err)) {
       state.SkipWithError(err.message.c_str());
@@ -249,7 +249,7 @@ void ControllerTick(benchmark::State& state, bool with_truth) {
   SensorFrame sensors;
   GroundTruth truth;
   JointCommand command;
-  robot.ReadSensors(sensors);
+  (void)robot.ReadSensors(sensors);  // the simulated robot is always read
   robot.ReadGroundTruth(truth);
   const GroundTruth* t = with_truth ? &truth : nullptr;
   controller->Reset(sensors, t, sensors.q_rad);

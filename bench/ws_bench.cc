@@ -31,6 +31,7 @@
 #include "server/session/live_session.h"
 #include "server/session/trial_runner.h"
 #include "server/session/trial_store.h"
+#include "server/sim/sim_backend.h"
 
 namespace {
 
@@ -132,17 +133,19 @@ int main(int argc, char** argv) {
   // The server, assembled as `safefall serve` does.
   safefall::TrialStore store;
   std::string error;
-  safefall::LiveSessionOptions live_options;
+  safefall::SimBackendOptions backend_options;
   safefall::ObjectSpec object;
   object.name = "object0";
   object.x_m = 0.35;
   object.radius_m = 0.06;
-  live_options.sim.objects = {object};
-  auto live = safefall::LiveSession::Create(live_options, &store, &error);
-  if (!live) {
-    std::fprintf(stderr, "LiveSession: %s\n", error.c_str());
+  backend_options.sim.objects = {object};
+  auto backend = safefall::SimBackend::Create(backend_options, &error);
+  if (!backend) {
+    std::fprintf(stderr, "SimBackend: %s\n", error.c_str());
     return 1;
   }
+  auto live =
+      safefall::LiveSession::Create(safefall::LiveSessionOptions{}, std::move(backend), &store);
   safefall::TrialRunner runner(safefall::TrialRunnerOptions{}, &store);
   safefall::ApiService service(safefall::ApiServiceOptions{}, live.get(), &store, &runner);
   safefall::ApiServerOptions server_options;

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string_view>
 
@@ -78,10 +79,12 @@ constexpr JointVector FilledJointVector(double value) {
 
 // One reading of every sensor a NAO has.
 struct SensorFrame {
-  double time_s = 0.0;       // backend clock
-  JointVector q_rad{};       // measured joint angles
-  bool has_qdot = false;     // joint velocities only if the backend measures them
-  JointVector qdot_rad_s{};  // valid iff has_qdot
+  double time_s = 0.0;         // backend clock
+  std::uint64_t sequence = 0;  // the backend's frame counter: +1 per new reading, never reused
+  double age_s = 0.0;          // time from the measurement to this read (link and queue delay)
+  JointVector q_rad{};         // measured joint angles
+  bool has_qdot = false;       // joint velocities only if the backend measures them
+  JointVector qdot_rad_s{};    // valid iff has_qdot
   Eigen::Vector3d gyro_T_rad_s = Eigen::Vector3d::Zero();  // torso angular rate, torso frame
   Eigen::Vector3d accel_T_m_s2 = Eigen::Vector3d::Zero();  // specific force, torso frame
                                                            // (+9.81 on z when upright)
@@ -109,31 +112,27 @@ struct Capabilities {
   double control_period_s = 0.001;
 };
 
-// A contact between the robot and the floor, world frame.
-struct ContactPoint {
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-  double normal_force_N = 0.0;
-  int body = -1;  // index into the backend's body list (not a MuJoCo id in the controller)
-  bool is_foot = false;
-};
-
 // Exact state that only simulated backends know (the paper's "perfect knowledge", Table I).
 struct GroundTruth {
-  static constexpr std::size_t kMaxContacts = 32;
   Eigen::Vector3d p_W_torso = Eigen::Vector3d::Zero();
   Eigen::Quaterniond R_W_torso = Eigen::Quaterniond::Identity();
   Eigen::Vector3d v_W_torso = Eigen::Vector3d::Zero();      // linear velocity, world frame
   Eigen::Vector3d omega_W_torso = Eigen::Vector3d::Zero();  // angular velocity, world frame
   JointVector qdot_rad_s{};
-  std::array<ContactPoint, kMaxContacts> contacts{};
-  std::size_t num_contacts = 0;
 };
+
+// The outcome of one sensor read. A simulated robot always delivers; a robot behind a link
+// reports kLinkLost when no new frame arrived within its timeout (the frame then keeps the last
+// reading, with its old sequence number and a growing age_s). The control loop reacts: an event,
+// the controller disabled, the robot's safe state.
+enum class SensorRead { kFresh, kLinkLost };
 
 class RobotInterface {
  public:
   virtual ~RobotInterface() = default;
-  // Fills `out` with the newest reading; never allocates.
-  virtual void ReadSensors(SensorFrame& out) = 0;
+  // Fills `out` with the newest reading (sequence, age_s included); never allocates. Returns
+  // kLinkLost instead when the robot cannot be read.
+  [[nodiscard]] virtual SensorRead ReadSensors(SensorFrame& out) = 0;
   // Sends a command; the backend clamps to its joint position and speed limits.
   virtual void WriteCommand(const JointCommand& command) = 0;
   virtual Capabilities GetCapabilities() const = 0;

@@ -26,14 +26,16 @@ ApiService::ApiService(ApiServiceOptions options, LiveSession* live, TrialStore*
     : options_(std::move(options)), live_(live), store_(store), runner_(runner) {}
 
 ApiResult ApiService::Health() const {
+  const BackendCapabilities capabilities = live_->Capabilities();
   return ApiResult::Ok(json{{"ok", true},
-                            {"backend", options_.backend},
+                            {"backend", capabilities.backend},
                             {"profile", live_->Config().profile.name},
-                            {"version", options_.version}});
+                            {"version", options_.version},
+                            {"capabilities", ToJson(capabilities)}});
 }
 
 ApiResult ApiService::Model() const {
-  return ApiResult::Ok(ToJson(*live_->Model(), live_->Config().objects));
+  return ApiResult::Ok(ToJson(*live_->Model(), live_->Config().objects, live_->Capabilities()));
 }
 
 ApiResult ApiService::State() const { return ApiResult::Ok(ToJson(*live_->LatestSnapshot())); }
@@ -133,7 +135,7 @@ void ApiService::RunTrial(const json& body, ApiReply reply) {
   }
   auto shared_reply = std::make_shared<ApiReply>(std::move(reply));
   const bool queued = runner_->Submit(
-      std::move(r), [shared_reply](std::shared_ptr<const TrialResult> result, SimError error) {
+      std::move(r), [shared_reply](std::shared_ptr<const TrialResult> result, ApiError error) {
         if (!result) return (*shared_reply)(ApiResult::Fail(std::move(error)));
         (*shared_reply)(ApiResult::Ok(ToJson(*result)));
       });

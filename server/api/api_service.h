@@ -30,7 +30,6 @@ struct ApiResult {
 using ApiReply = std::function<void(ApiResult)>;
 
 struct ApiServiceOptions {
-  std::string backend = "sim";
   std::string version = SAFEFALL_VERSION;
   TrialRequest trial_defaults;  // what POST /api/v1/trials uses for absent fields
 };

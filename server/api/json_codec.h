@@ -24,16 +24,10 @@
 #include <string_view>
 #include <vector>
 
+#include "server/backend/backend_types.h"
 #include "server/session/session_types.h"
-#include "server/sim/sim_types.h"
-#include "server/sim/simulation.h"
 
 namespace safefall {
-
-// The API's error (docs/api.md *Errors*): code is one of bad_request, not_found,
-// method_not_allowed, conflict, payload_too_large, unauthorized, backend_unavailable (and the
-// extension forbidden for a rejected Origin).
-using ApiError = SimError;
 
 // The documented ranges (docs/api.md *Limits*).
 struct ValidationLimits {
@@ -148,8 +142,11 @@ nlohmann::json ToJson(const Snapshot& snapshot);
 nlohmann::json ToJson(const TrialResult& result);
 // The trial without its tracks and request (for GET /api/v1/trials).
 nlohmann::json TrialSummaryToJson(const TrialResult& result);
-// GET /api/v1/model.
-nlohmann::json ToJson(const Simulation::ModelInfo& model, const std::vector<ObjectSpec>& objects);
+// GET /api/v1/model (with the backend's capabilities).
+nlohmann::json ToJson(const ModelDescription& model, const std::vector<ObjectSpec>& objects,
+                      const BackendCapabilities& capabilities);
+// The `capabilities` object of /api/v1/health, /api/v1/model and the WebSocket hello.
+nlohmann::json ToJson(const BackendCapabilities& capabilities);
 nlohmann::json ToJson(const FallControllerConfig& config);
 nlohmann::json ToJson(const ObjectSpec& object);
 nlohmann::json ObjectsToJson(const std::vector<ObjectSpec>& objects);  // {"objects": [...]}

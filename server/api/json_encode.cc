@@ -210,7 +210,18 @@ nlohmann::json ToJson(const TrialResult& r) {
   return j;
 }
 
-nlohmann::json ToJson(const Simulation::ModelInfo& m, const std::vector<ObjectSpec>& objects) {
+nlohmann::json ToJson(const BackendCapabilities& c) {
+  return json{{"backend", c.backend},
+              {"has_ground_truth", c.has_ground_truth},
+              {"can_push", c.can_push},
+              {"can_reset", c.can_reset},
+              {"can_pause", c.can_pause},
+              {"objects_in_physics", c.objects_in_physics},
+              {"control_period_s", Round(c.control_period_s)}};
+}
+
+nlohmann::json ToJson(const ModelDescription& m, const std::vector<ObjectSpec>& objects,
+                      const BackendCapabilities& capabilities) {
   json bodies = json::array();
   for (const auto& b : m.bodies) bodies.push_back(json{{"name", b.name}, {"parent", b.parent}});
   json geoms = json::array();
@@ -235,7 +246,8 @@ nlohmann::json ToJson(const Simulation::ModelInfo& m, const std::vector<ObjectSp
   return json{{"bodies", std::move(bodies)},
               {"geoms", std::move(geoms)},
               {"joints", std::move(joints)},
-              {"objects", ObjectsToJson(objects)["objects"]}};
+              {"objects", ObjectsToJson(objects)["objects"]},
+              {"capabilities", ToJson(capabilities)}};
 }
 
 nlohmann::json ErrorJson(const ApiError& e) {

@@ -66,7 +66,8 @@ void WsSession::OnAccept(beast::error_code ec) {
                    {"server_id", server_.instance_id},
                    {"model_url", "/api/v1/model"},
                    {"version", SAFEFALL_VERSION},
-                   {"backend", server_.service->options().backend},
+                   {"backend", server_.service->live().Capabilities().backend},
+                   {"capabilities", ToJson(server_.service->live().Capabilities())},
                    {"rate_hz", server_.options.default_stream_rate_hz},
                    {"max_message_bytes", server_.options.ws_message_max_bytes}};
   QueueReliable(std::make_shared<const std::string>(DumpJson(hello)));

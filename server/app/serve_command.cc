@@ -1,5 +1,6 @@
 // `safefall serve`: the live simulation (LiveSession loop thread), the headless trial workers
 // (TrialRunner) and the HTTP/WebSocket API (ApiServer, on this thread) until SIGINT/SIGTERM.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "server/api/api_service.h"
 #include "server/api/json_codec.h"
 #include "server/api/security.h"
+#include "server/app/backend_registry.h"
 #include "server/app/commands.h"
 #include "server/common/build_paths.h"
 #include "server/session/live_session.h"
@@ -32,7 +34,7 @@ constexpr const char* kServeUsage =
     "  --token T           require 'Authorization: Bearer T' on POST/PUT and ?token=T on the "
     "WebSocket\n"
     "  --web-root DIR      static files of the viewer (default: the source tree's web/)\n"
-    "  --backend NAME      sim (default); nao and fake_nao are not available in this build\n"
+    "  --backend NAME      the live backend: sim (default; docs/architecture.md lists the others)\n"
     "  --profile NAME      ideal (default) or nao_hardware\n"
     "  --max-trials N      trial results kept in memory, most recent first (default 100)\n"
     "  --trial-workers N   threads for POST /api/v1/trials (default 1)\n"
@@ -128,10 +130,14 @@ int RunServeCommand(int argc, char** argv) {
     }
   }
 
-  if (backend == "nao" || backend == "fake_nao") {
-    return UsageError("--backend " + backend + " is not available in this build");
+  {
+    const std::vector<std::string> names = BackendNames();
+    if (std::find(names.begin(), names.end(), backend) == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      return UsageError("--backend must be one of: " + list + " (not '" + backend + "')");
+    }
   }
-  if (backend != "sim") return UsageError("--backend must be sim, nao or fake_nao");
   Profile profile;
   if (!Profile::FromName(profile_name, profile)) {
     return UsageError("--profile must be ideal or nao_hardware");
@@ -149,26 +155,26 @@ int RunServeCommand(int argc, char** argv) {
     }
   }
 
-  TrialStore store(static_cast<std::size_t>(max_trials));
-  LiveSessionOptions live_options;
-  live_options.sim.model_dir = model_dir;
-  live_options.sim.profile = profile;
-  live_options.sim.objects = objects;
-  live_options.backend = backend;
-  live_options.start_paused = paused;
-  std::unique_ptr<LiveSession> live = LiveSession::Create(live_options, &store, &error);
-  if (!live) {
-    std::fprintf(stderr, "safefall serve: cannot load the model from %s: %s\n", model_dir.c_str(),
-                 error.c_str());
+  BackendOptions backend_options;
+  backend_options.name = backend;
+  backend_options.model_dir = model_dir;
+  backend_options.profile = profile;
+  backend_options.objects = objects;
+  backend_options.start_paused = paused;
+  std::unique_ptr<LiveBackend> live_backend = CreateBackend(backend_options, &error);
+  if (!live_backend) {
+    std::fprintf(stderr, "safefall serve: %s\n", error.c_str());
     return 1;
   }
+  TrialStore store(static_cast<std::size_t>(max_trials));
+  std::unique_ptr<LiveSession> live =
+      LiveSession::Create(LiveSessionOptions{}, std::move(live_backend), &store);
   TrialRunnerOptions runner_options;
   runner_options.model_dir = model_dir;
   runner_options.worker_threads = static_cast<int>(trial_workers);
   TrialRunner runner(runner_options, &store);
 
   ApiServiceOptions service_options;
-  service_options.backend = backend;
   service_options.trial_defaults.profile = profile;
   ApiService service(service_options, live.get(), &store, &runner);
   int status = 0;

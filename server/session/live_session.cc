@@ -6,26 +6,23 @@
 namespace safefall {
 namespace {
 
-constexpr int kDeadlineCheckEverySteps = 8;  // how often the stepping burst looks at the clock
-
-SimError Unavailable() {
-  return SimError{"backend_unavailable", "the live simulation is not running", ""};
+ApiError Unavailable() {
+  return ApiError{"backend_unavailable", "the live session is not running", ""};
 }
 
 }  // namespace
 
 std::unique_ptr<LiveSession> LiveSession::Create(const LiveSessionOptions& options,
-                                                 TrialStore* store, std::string* error) {
-  std::unique_ptr<Simulation> sim = Simulation::Create(options.sim, error);
-  if (!sim) return nullptr;
-  return std::unique_ptr<LiveSession>(new LiveSession(options, std::move(sim), store));
+                                                 std::unique_ptr<LiveBackend> backend,
+                                                 TrialStore* store) {
+  if (!backend) return nullptr;
+  return std::unique_ptr<LiveSession>(new LiveSession(options, std::move(backend), store));
 }
 
-LiveSession::LiveSession(const LiveSessionOptions& options, std::unique_ptr<Simulation> sim,
+LiveSession::LiveSession(const LiveSessionOptions& options, std::unique_ptr<LiveBackend> backend,
                          TrialStore* store)
-    : options_(options), sim_(std::move(sim)), store_(store) {
-  paused_ = options_.start_paused;
-  sim_->SetEventSink([this](const TrialEvent& e) { OnSimEvent(e); });
+    : options_(options), backend_(std::move(backend)), store_(store) {
+  backend_->SetEventSink([this](const TrialEvent& e) { OnBackendEvent(e); });
   model_dirty_ = true;
   UpdateConfigCopy();
   Publish();  // LatestSnapshot() is never null
@@ -67,13 +64,13 @@ void LiveSession::Stop() {
 }
 
 void LiveSession::Enqueue(Command run, Done done) {
-  SimError refusal;
+  ApiError refusal;
   {
     std::lock_guard<std::mutex> lock(mailbox_mutex_);
     if (stopping_) {
       refusal = Unavailable();
     } else if (mailbox_.size() >= options_.max_mailbox) {
-      refusal = SimError{"conflict", "too many commands queued; retry later", ""};
+      refusal = ApiError{"conflict", "too many commands queued; retry later", ""};
     } else {
       mailbox_.push_back(Queued{std::move(run), std::move(done)});
     }
@@ -85,27 +82,28 @@ void LiveSession::Enqueue(Command run, Done done) {
     return;
   }
   mailbox_cv_.notify_one();
+  backend_->Wake();  // a backend waiting for its robot's next frame looks at the mailbox now
 }
 
 void LiveSession::Reset(std::string pose, std::uint64_t seed, Done done) {
   Enqueue(
-      [this, pose = std::move(pose), seed](Simulation& sim, CommandOutcome& out) {
-        if (sim.Reset(pose, seed, &out.error)) out.error = {};
+      [pose = std::move(pose), seed](LiveBackend& backend, CommandOutcome& out) {
+        if (backend.Reset(pose, seed, &out.error)) out.error = {};
       },
       std::move(done));
 }
 
 void LiveSession::Push(PushSpec push, Done done) {
   Enqueue(
-      [push = std::move(push)](Simulation& sim, CommandOutcome& out) {
-        const double t_s = sim.time_s();
-        const int id = sim.Push(push, &out.error);
+      [push = std::move(push)](LiveBackend& backend, CommandOutcome& out) {
+        const double t_s = backend.time_s();
+        const int id = backend.Push(push, &out.error);
         if (id > 0) {
           out.error = {};
           out.push_id = id;
           out.applied_at_s = t_s;
         } else if (out.error.code.empty()) {
-          out.error = SimError{"conflict", "the push could not be applied", ""};
+          out.error = ApiError{"conflict", "the push could not be applied", ""};
         }
       },
       std::move(done));
@@ -113,17 +111,17 @@ void LiveSession::Push(PushSpec push, Done done) {
 
 void LiveSession::UpdateController(ControllerUpdate update, Done done) {
   Enqueue(
-      [update = std::move(update)](Simulation& sim, CommandOutcome& out) {
-        const FallControllerConfig next = update(sim.controller_config());
-        if (sim.SetController(next, &out.error)) out.error = {};
+      [update = std::move(update)](LiveBackend& backend, CommandOutcome& out) {
+        const FallControllerConfig next = update(backend.controller_config());
+        if (backend.SetController(next, &out.error)) out.error = {};
       },
       std::move(done));
 }
 
 void LiveSession::SetObjects(std::vector<ObjectSpec> objects, Done done) {
   Enqueue(
-      [this, objects = std::move(objects)](Simulation& sim, CommandOutcome& out) {
-        if (sim.SetObjects(objects, &out.error)) {
+      [this, objects = std::move(objects)](LiveBackend& backend, CommandOutcome& out) {
+        if (backend.SetObjects(objects, &out.error)) {
           out.error = {};
           model_dirty_ = true;
         }
@@ -133,8 +131,8 @@ void LiveSession::SetObjects(std::vector<ObjectSpec> objects, Done done) {
 
 void LiveSession::SetProfile(Profile profile, Done done) {
   Enqueue(
-      [this, profile = std::move(profile)](Simulation& sim, CommandOutcome& out) {
-        if (sim.SetProfile(profile, &out.error)) {
+      [this, profile = std::move(profile)](LiveBackend& backend, CommandOutcome& out) {
+        if (backend.SetProfile(profile, &out.error)) {
           out.error = {};
           model_dirty_ = true;
         }
@@ -144,34 +142,20 @@ void LiveSession::SetProfile(Profile profile, Done done) {
 
 void LiveSession::Control(SimCommand command, Done done) {
   Enqueue(
-      [this, command](Simulation& sim, CommandOutcome& out) {
-        switch (command.action) {
-          case SimCommand::Action::kPause:
-            paused_ = true;
-            break;
-          case SimCommand::Action::kResume:
-            paused_ = false;
-            break;
-          case SimCommand::Action::kSetSpeed:
-            speed_ = command.speed;
-            break;
-          case SimCommand::Action::kStep:
-            if (!paused_) {
-              out.error = {"conflict", "step needs the simulation paused", "action"};
-              return;
-            }
-            for (int i = 0; i < command.steps; ++i) {
-              sim.StepControl();
-              CollectFinishedTrial();
-            }
-            {
-              std::lock_guard<std::mutex> lock(publish_mutex_);
-              stats_.control_steps += static_cast<std::uint64_t>(command.steps);
-            }
-            break;
+      [this, command](LiveBackend& backend, CommandOutcome& out) {
+        if (!backend.Control(command, &out.error)) return;
+        out.error = {};
+        if (command.action == SimCommand::Action::kStep) {
+          std::lock_guard<std::mutex> lock(publish_mutex_);
+          stats_.control_steps += static_cast<std::uint64_t>(command.steps);
         }
       },
       std::move(done));
+}
+
+BackendCapabilities LiveSession::Capabilities() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return capabilities_;
 }
 
 std::shared_ptr<const Snapshot> LiveSession::LatestSnapshot() const {
@@ -184,7 +168,7 @@ LiveConfig LiveSession::Config() const {
   return config_;
 }
 
-std::shared_ptr<const Simulation::ModelInfo> LiveSession::Model() const {
+std::shared_ptr<const ModelDescription> LiveSession::Model() const {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   return model_;
 }
@@ -199,7 +183,6 @@ LoopStats LiveSession::Stats() const {
 void LiveSession::LoopMain() {
   const auto publish_period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / std::max(1.0, options_.publish_rate_hz)));
-  Rebase();
   last_iteration_ = Clock::now();
   rtf_wall_start_ = last_iteration_;
   next_publish_ = last_iteration_ + publish_period;
@@ -209,7 +192,7 @@ void LiveSession::LoopMain() {
       std::lock_guard<std::mutex> lock(mailbox_mutex_);
       if (stopping_) break;
     }
-    StepToWallClock();
+    RunDueTicks();
     const Clock::time_point now = Clock::now();
     if (now >= next_publish_) {
       Publish();
@@ -242,22 +225,17 @@ void LiveSession::RunCommands() {
       mailbox_.pop_front();
     }
     CommandOutcome outcome;
-    const double t_before_s = sim_->time_s();
-    const bool was_paused = paused_;
-    const double old_speed = speed_;
-    q.run(*sim_, outcome);
+    q.run(*backend_, outcome);
     if (outcome.ok()) {
-      // Rebase only when the sim clock jumped (reset, rebuild, step) or the pacing changed:
-      // rebasing after every command would drop the lag accumulated since the last tick.
-      if (sim_->time_s() != t_before_s || paused_ != was_paused || speed_ != old_speed) Rebase();
+      CollectFinishedTrial();  // a step may have ended a trial
       UpdateConfigCopy();
       Publish();  // a GET after the reply sees the command's effect
-      outcome.controller = sim_->controller_config();
-      outcome.objects = sim_->objects();
-      outcome.profile = sim_->profile();
+      outcome.controller = backend_->controller_config();
+      outcome.objects = backend_->objects();
+      outcome.profile = backend_->profile();
       outcome.snapshot = LatestSnapshot();
     }
-    outcome.sim = SimStatus{paused_, speed_, sim_->time_s()};
+    outcome.sim = backend_->pacing();
     {
       std::lock_guard<std::mutex> lock(publish_mutex_);
       ++stats_.commands;
@@ -266,95 +244,66 @@ void LiveSession::RunCommands() {
   }
 }
 
-void LiveSession::StepToWallClock() {
+void LiveSession::RunDueTicks() {
   const Clock::time_point now = Clock::now();
   const double wall_dt_s = std::chrono::duration<double>(now - last_iteration_).count();
   last_iteration_ = now;
-  if (paused_) {
+  if (backend_->pacing().paused) {
     rtf_wall_start_ = now;  // the window counts running time only
     rtf_window_sim_s_ = 0.0;
     rtf_running_wall_s_ = 0.0;
-    return;
+  } else {
+    rtf_running_wall_s_ += wall_dt_s;
   }
-  rtf_running_wall_s_ += wall_dt_s;
-  const double period_s = sim_->control_period_s();
-  const double target_s =
-      sim_anchor_s_ + std::chrono::duration<double>(now - wall_anchor_).count() * speed_;
   const auto deadline = now + std::chrono::duration_cast<Clock::duration>(
                                   std::chrono::duration<double>(1.0 / options_.publish_rate_hz));
-  std::uint64_t steps = 0;
-  bool diverged = false;
-  while (sim_->time_s() + 0.5 * period_s <= target_s) {
-    if (!sim_->StepControl()) {
-      diverged = true;  // the simulation reset itself; its clock jumped
-      break;
-    }
-    ++steps;
-    CollectFinishedTrial();
-    if (steps % kDeadlineCheckEverySteps == 0 && Clock::now() >= deadline) break;
-  }
+  const TickReport report = backend_->RunDueTicks(deadline);
+  CollectFinishedTrial();
   const double burst_s = std::chrono::duration<double>(Clock::now() - now).count();
-  rtf_window_sim_s_ += static_cast<double>(steps) * period_s;  // sim seconds in this window
-  bool rebase = diverged;
-  if (!diverged && target_s - sim_->time_s() > options_.max_lag_s) rebase = true;
+  rtf_window_sim_s_ += report.advanced_s;  // backend seconds in this window
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
-    stats_.control_steps += steps;
+    stats_.control_steps += report.ticks;
     stats_.max_step_burst_s = std::max(stats_.max_step_burst_s, burst_s);
-    if (rebase && !diverged) ++stats_.rebases;
+    if (report.fell_behind) ++stats_.rebases;
     if (rtf_running_wall_s_ >= options_.rtf_window_s) {
       stats_.real_time_factor = rtf_window_sim_s_ / rtf_running_wall_s_;
       rtf_window_sim_s_ = 0.0;
       rtf_running_wall_s_ = 0.0;
     }
   }
-  if (rebase) Rebase();
-  if (diverged) UpdateConfigCopy();
-}
-
-void LiveSession::Rebase() {
-  wall_anchor_ = Clock::now();
-  sim_anchor_s_ = sim_->time_s();
+  if (report.clock_jumped) UpdateConfigCopy();
 }
 
 void LiveSession::Publish() {
   auto snapshot = std::make_shared<Snapshot>();
-  sim_->FillSnapshot(*snapshot);
-  snapshot->paused = paused_;
-  snapshot->speed = speed_;
-  snapshot->backend = options_.backend;
-  const FallPhase phase = snapshot->controller_status.phase;
-  if (phase == FallPhase::kFallen && last_phase_ != FallPhase::kFallen && !sim_reported_fallen_) {
-    Emit(SessionEvent{snapshot->time_s, "fallen", "", 0, 0});
-  }
-  last_phase_ = phase;
+  backend_->FillSnapshot(*snapshot);
+  const SimStatus pacing = backend_->pacing();
+  snapshot->paused = pacing.paused;
+  snapshot->speed = pacing.speed;
+  snapshot->backend = capabilities_.backend;
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
     latest_ = std::move(snapshot);
-    config_.sim = SimStatus{paused_, speed_, latest_->time_s};
+    config_.sim = SimStatus{pacing.paused, pacing.speed, latest_->time_s};
     ++stats_.publishes;
   }
   std::lock_guard<std::mutex> lock(sink_mutex_);  // held: a cleared sink is never called after
   if (snapshot_sink_) snapshot_sink_();
 }
 
+// The one emitter of "trial_done" (the backend reports the trial, the session stores it).
 void LiveSession::CollectFinishedTrial() {
-  if (!sim_->TrialFinished()) return;
-  std::optional<TrialResult> result = sim_->TakeFinishedTrial();
+  std::optional<TrialResult> result = backend_->TakeFinishedTrial();
   if (!result) return;
   result->source = "live";
-  const double t_s = sim_->time_s();
+  const double t_s = backend_->time_s();
   std::shared_ptr<const TrialResult> stored = store_->Add(std::move(*result));
   Emit(SessionEvent{t_s, "trial_done", "", stored->id, 0});
 }
 
-void LiveSession::OnSimEvent(const TrialEvent& event) {
-  if (event.event == "trial_done") return;  // re-emitted with its store id by CollectFinishedTrial
-  if (event.event == "fallen") sim_reported_fallen_ = true;
-  if (event.event == "reset" || event.event == "push_started" || event.event == "sim_diverged") {
-    sim_reported_fallen_ = false;
-    last_phase_ = FallPhase::kBalancing;
-  }
+// The backend's events (its control loop is the one emitter of each) pass through unchanged.
+void LiveSession::OnBackendEvent(const TrialEvent& event) {
   Emit(SessionEvent{event.t_s, event.event, event.detail, 0, 0});
 }
 
@@ -365,16 +314,18 @@ void LiveSession::Emit(SessionEvent event) {
 
 void LiveSession::UpdateConfigCopy() {
   LiveConfig c;
-  c.controller = sim_->controller_config();
-  c.objects = sim_->objects();
-  c.profile = sim_->profile();
-  c.pose = sim_->pose();
-  c.sim = SimStatus{paused_, speed_, sim_->time_s()};
-  std::shared_ptr<const Simulation::ModelInfo> model;
-  if (model_dirty_) model = std::make_shared<const Simulation::ModelInfo>(sim_->DescribeModel());
+  c.controller = backend_->controller_config();
+  c.objects = backend_->objects();
+  c.profile = backend_->profile();
+  c.pose = backend_->pose();
+  c.sim = backend_->pacing();
+  std::shared_ptr<const ModelDescription> model;
+  if (model_dirty_) model = std::make_shared<const ModelDescription>(backend_->DescribeModel());
   model_dirty_ = false;
+  const BackendCapabilities capabilities = backend_->capabilities();
   std::lock_guard<std::mutex> lock(publish_mutex_);
   config_ = std::move(c);
+  capabilities_ = capabilities;
   if (model) model_ = std::move(model);
 }
 

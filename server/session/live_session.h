@@ -1,17 +1,17 @@
-// The live simulation (docs/architecture.md *Threads*): one Simulation ticking on its own loop
-// thread, paced to wall clock × speed. Other threads talk to it only through a command mailbox
-// (each command gets exactly one reply) and read its state only as an immutable published Snapshot.
+// The live session (docs/architecture.md *Threads*): one LiveBackend (the simulator or a robot)
+// ticking on its own loop thread, paced by the backend (the simulator by the wall clock × speed,
+// a robot by its sensor frames). Other threads talk to it only through a command mailbox (each
+// command gets exactly one reply) and read its state only as an immutable published Snapshot.
 //
 // Reads: commands from any thread (Reset, Push, UpdateController, SetObjects, SetProfile,
 // Control). Writes: `std::shared_ptr<const Snapshot>` at publish_rate_hz (and right after every
 // accepted command), SessionEvents to the event sink, finished live trials (source "live") to
 // the TrialStore. Params: LiveSessionOptions.
 //
-// Pacing: each loop iteration advances the simulation to sim_anchor + (now − wall_anchor)·speed,
-// stepping for at most one publish period of wall time; when the simulation lags by more than
-// max_lag_s (the machine is too slow) the anchors are rebased, so it never "fast-forwards" to
-// catch up. The loop sleeps (sleep_until on a condition variable) until the next publish time or
-// the next command.
+// Loop: run the commands, let the backend run the ticks that are due until the next publish
+// (LiveBackend::RunDueTicks), publish when due, sleep on the mailbox until the next publish or
+// command. Operations the backend cannot do are answered by the backend (409 conflict naming the
+// capability).
 #pragma once
 
 #include <atomic>
@@ -26,20 +26,16 @@
 #include <thread>
 #include <vector>
 
+#include "server/backend/live_backend.h"
 #include "server/session/session_types.h"
 #include "server/session/trial_store.h"
-#include "server/sim/simulation.h"
 
 namespace safefall {
 
 struct LiveSessionOptions {
-  SimulationOptions sim;
-  std::string backend = "sim";     // Snapshot::backend
   double publish_rate_hz = 120.0;  // the maximum stream rate (docs/api.md subscribe ≤ 120 Hz)
-  double max_lag_s = 0.1;          // sim lag behind the wall-clock target before rebasing
   double rtf_window_s = 1.0;       // window of the real-time-factor measurement
   std::size_t max_mailbox = 256;   // queued commands; beyond it commands get "conflict"
-  bool start_paused = false;
 };
 
 // Loop statistics (all read without stopping the loop).
@@ -48,7 +44,7 @@ struct LoopStats {
   std::uint64_t control_steps = 0;
   std::uint64_t publishes = 0;
   std::uint64_t commands = 0;
-  std::uint64_t rebases = 0;      // times the loop gave up catching up (overload)
+  std::uint64_t rebases = 0;      // times the backend gave up catching up (overload)
   double max_step_burst_s = 0.0;  // longest wall time spent stepping in one iteration
 };
 
@@ -70,10 +66,11 @@ class LiveSession {
   // Maps the current controller config to the new one (runs on the loop thread).
   using ControllerUpdate = std::function<FallControllerConfig(const FallControllerConfig&)>;
 
-  // Creates the simulation (model load); nullptr and *error on failure. `store` must outlive
-  // the session. Call Start() to run the loop.
-  static std::unique_ptr<LiveSession> Create(const LiveSessionOptions& options, TrialStore* store,
-                                             std::string* error);
+  // A session over `backend` (not null). `store` must outlive the session. Call Start() to run
+  // the loop.
+  static std::unique_ptr<LiveSession> Create(const LiveSessionOptions& options,
+                                             std::unique_ptr<LiveBackend> backend,
+                                             TrialStore* store);
   ~LiveSession();  // Stop()
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;
@@ -96,38 +93,39 @@ class LiveSession {
   void SetObjects(std::vector<ObjectSpec> objects, Done done);  // outcome.objects
   void SetProfile(Profile profile, Done done);                  // outcome.profile
   void Control(SimCommand command, Done done);                  // step needs paused (conflict)
+  // What the backend is and can do (constant, except control_period_s after SetProfile).
+  BackendCapabilities Capabilities() const;
 
   // The latest published state (never null after Create).
   std::shared_ptr<const Snapshot> LatestSnapshot() const;
   LiveConfig Config() const;
   // The scene description (refreshed after SetObjects).
-  std::shared_ptr<const Simulation::ModelInfo> Model() const;
+  std::shared_ptr<const ModelDescription> Model() const;
   LoopStats Stats() const;
   const LiveSessionOptions& options() const { return options_; }
 
  private:
   using Clock = std::chrono::steady_clock;
-  using Command = std::function<void(Simulation&, CommandOutcome&)>;
+  using Command = std::function<void(LiveBackend&, CommandOutcome&)>;
   struct Queued {
     Command run;
     Done done;
   };
 
-  LiveSession(const LiveSessionOptions& options, std::unique_ptr<Simulation> sim,
+  LiveSession(const LiveSessionOptions& options, std::unique_ptr<LiveBackend> backend,
               TrialStore* store);
   void Enqueue(Command run, Done done);
   void LoopMain();
   void RunCommands();
-  void StepToWallClock();
+  void RunDueTicks();
   void Publish();
-  void Rebase();
   void CollectFinishedTrial();
-  void OnSimEvent(const TrialEvent& event);
+  void OnBackendEvent(const TrialEvent& event);
   void Emit(SessionEvent event);
   void UpdateConfigCopy();
 
   const LiveSessionOptions options_;
-  std::unique_ptr<Simulation> sim_;  // loop thread only (after Start)
+  std::unique_ptr<LiveBackend> backend_;  // loop thread only (after Start), except Wake()
   TrialStore* const store_;
   std::mutex sink_mutex_;
   EventSink event_sink_;
@@ -142,13 +140,7 @@ class LiveSession {
   std::thread thread_;
 
   // Loop-thread state.
-  bool paused_ = false;
-  double speed_ = 1.0;
-  Clock::time_point wall_anchor_;
-  double sim_anchor_s_ = 0.0;
   Clock::time_point next_publish_;
-  FallPhase last_phase_ = FallPhase::kBalancing;
-  bool sim_reported_fallen_ = false;
   bool model_dirty_ = false;  // DescribeModel() must be refreshed (objects/profile rebuilt)
   Clock::time_point rtf_wall_start_;
   double rtf_window_sim_s_ = 0.0;    // sim seconds stepped in the current window
@@ -159,7 +151,8 @@ class LiveSession {
   mutable std::mutex publish_mutex_;
   std::shared_ptr<const Snapshot> latest_;
   LiveConfig config_;
-  std::shared_ptr<const Simulation::ModelInfo> model_;
+  BackendCapabilities capabilities_;
+  std::shared_ptr<const ModelDescription> model_;
   LoopStats stats_;
 };
 

@@ -8,29 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "server/sim/simulation.h"
+#include "server/backend/backend_types.h"
 
 namespace safefall {
-
-// POST /api/v1/sim (docs/api.md): pause | resume | step | set_speed.
-struct SimCommand {
-  enum class Action { kPause, kResume, kStep, kSetSpeed };
-  Action action = Action::kPause;
-  int steps = 1;       // control periods to advance; only with kStep (requires paused)
-  double speed = 1.0;  // wall-clock factor; only with kSetSpeed
-};
-
-// The pacing state of the live loop (the result of POST /api/v1/sim).
-struct SimStatus {
-  bool paused = false;
-  double speed = 1.0;
-  double time_s = 0.0;
-};
 
 // The outcome of one command sent to the live session. `error.code` empty means success; the
 // fields that the command produces are filled, the rest keep their defaults.
 struct CommandOutcome {
-  SimError error;
+  ApiError error;
   bool ok() const { return error.code.empty(); }
   int push_id = 0;                           // Push
   double applied_at_s = 0.0;                 // Push: sim time the push started

@@ -22,7 +22,7 @@ void TrialRunner::Stop() {
   }
   cv_.notify_all();
   for (Job& job : dropped) {
-    job.done(nullptr, SimError{"backend_unavailable", "the server is shutting down", ""});
+    job.done(nullptr, ApiError{"backend_unavailable", "the server is shutting down", ""});
   }
   for (std::thread& t : workers_) {
     if (t.joinable()) t.join();
@@ -57,13 +57,13 @@ void TrialRunner::WorkerMain() {
       ++running_;
     }
     TrialResult result;
-    SimError error;
+    ApiError error;
     std::shared_ptr<const TrialResult> stored;
     if (RunTrial(job.request, options_.model_dir, &result, &error)) {
       result.source = options_.source;
       stored = store_->Add(std::move(result));
     } else if (error.code.empty()) {
-      error = SimError{"bad_request", "the trial could not be run", ""};
+      error = ApiError{"bad_request", "the trial could not be run", ""};
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -31,7 +31,7 @@ struct TrialRunnerOptions {
 class TrialRunner {
  public:
   // On success `result` is the stored result (with its id); on failure `error` is filled.
-  using Done = std::function<void(std::shared_ptr<const TrialResult> result, SimError error)>;
+  using Done = std::function<void(std::shared_ptr<const TrialResult> result, ApiError error)>;
 
   TrialRunner(const TrialRunnerOptions& options, TrialStore* store);
   ~TrialRunner();  // finishes the running trials, drops the queued ones (their Done gets an error)

@@ -9,7 +9,7 @@
 #include <mutex>
 #include <vector>
 
-#include "server/sim/sim_types.h"
+#include "server/backend/backend_types.h"
 
 namespace safefall {
 

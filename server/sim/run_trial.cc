@@ -4,7 +4,7 @@
 namespace safefall {
 
 bool RunTrialOn(Simulation& sim, const TrialRequest& request, TrialResult* result,
-                SimError* error) {
+                ApiError* error) {
   // Rebuilding the world is needed only when the profile or the objects change.
   if (sim.profile() != request.profile) {
     if (!sim.SetProfile(request.profile, error)) return false;
@@ -31,7 +31,7 @@ bool RunTrialOn(Simulation& sim, const TrialRequest& request, TrialResult* resul
 }
 
 bool RunTrial(const TrialRequest& request, const std::string& model_dir, TrialResult* result,
-              SimError* error) {
+              ApiError* error) {
   SimulationOptions options;
   options.model_dir = model_dir;
   options.profile = request.profile;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "controller/robot_interface.h"
-#include "server/sim/sim_types.h"
+#include "server/backend/backend_types.h"
 
 namespace safefall {
 

@@ -18,6 +18,7 @@ void SimRobot::Reset(std::uint64_t seed, const JointVector& q_rad) {
   applied_target_rad_ = q_rad;
   stiffness_.fill(1.0);
   yaw_bias_rad_ = 0.0;
+  sequence_ = 0;
 }
 
 Capabilities SimRobot::GetCapabilities() const {
@@ -35,10 +36,12 @@ double SimRobot::Noise(double sigma) {
   return sigma > 0.0 ? sigma * unit_normal_(rng_) : 0.0;
 }
 
-void SimRobot::ReadSensors(SensorFrame& out) {
+SensorRead SimRobot::ReadSensors(SensorFrame& out) {
   const SceneModel& scene = world_.scene();
   const mjData* d = world_.data();
   out.time_s = d->time;
+  out.sequence = ++sequence_;
+  out.age_s = 0.0;  // read straight from the physics state
   out.has_qdot = profile_.joint_velocities;
   for (int j = 0; j < kNumJoints; ++j) {
     out.q_rad[j] = d->qpos[scene.joint_qpos[j]] + Noise(profile_.joint_angle_noise_rad);
@@ -60,6 +63,7 @@ void SimRobot::ReadSensors(SensorFrame& out) {
   for (int f = 0; f < kNumFsrs; ++f) {
     out.fsr_N[f] = std::max(0.0, d->sensordata[scene.fsr_adr[f]] + Noise(profile_.fsr_noise_N));
   }
+  return SensorRead::kFresh;  // the simulator never loses its robot
 }
 
 bool SimRobot::ReadGroundTruth(GroundTruth& out) {
@@ -76,20 +80,6 @@ bool SimRobot::ReadGroundTruth(GroundTruth& out) {
   out.omega_W_torso = Eigen::Vector3d(vel[0], vel[1], vel[2]);
   out.v_W_torso = Eigen::Vector3d(vel[3], vel[4], vel[5]);
   for (int j = 0; j < kNumJoints; ++j) out.qdot_rad_s[j] = d->qvel[scene.joint_dof[j]];
-  out.num_contacts = 0;
-  for (int c = 0; c < d->ncon && out.num_contacts < GroundTruth::kMaxContacts; ++c) {
-    const mjContact& con = d->contact[c];
-    const int g_robot = scene.IsRobotBody(m->geom_bodyid[con.geom1]) ? con.geom1 : con.geom2;
-    const int g_other = g_robot == con.geom1 ? con.geom2 : con.geom1;
-    if (g_other != scene.floor_geom || !scene.IsRobotBody(m->geom_bodyid[g_robot])) continue;
-    mjtNum force[6];
-    mj_contactForce(m, d, c, force);
-    ContactPoint& p = out.contacts[out.num_contacts++];
-    p.p_W = Eigen::Map<const Eigen::Vector3d>(con.pos);
-    p.normal_force_N = force[0];
-    p.body = m->geom_bodyid[g_robot] - scene.robot_first_body;
-    p.is_foot = scene.IsFootBody(m->geom_bodyid[g_robot]);
-  }
   return true;
 }
 

@@ -19,7 +19,7 @@ class SimRobot final : public RobotInterface {
  public:
   SimRobot(MujocoWorld& world, const Profile& profile, std::uint64_t seed);
 
-  void ReadSensors(SensorFrame& out) override;
+  [[nodiscard]] SensorRead ReadSensors(SensorFrame& out) override;
   void WriteCommand(const JointCommand& command) override;
   Capabilities GetCapabilities() const override;
   bool ReadGroundTruth(GroundTruth& out) override;
@@ -50,6 +50,7 @@ class SimRobot final : public RobotInterface {
   JointVector applied_target_rad_{};
   JointVector stiffness_{};
   double yaw_bias_rad_ = 0.0;
+  std::uint64_t sequence_ = 0;
 };
 
 }  // namespace safefall

@@ -44,7 +44,7 @@ struct Simulation::Impl {
     }
     q_hold_rad[kRHipYawPitch] = q_hold_rad[kLHipYawPitch];
     robot->Reset(seed, q_hold_rad);
-    robot->ReadSensors(sensors);
+    (void)robot->ReadSensors(sensors);  // the simulated robot is always there
     controller->Reset(sensors, Truth(), q_hold_rad);
     last_phase = FallPhase::kBalancing;
     recorder = TrialRecorder{};
@@ -84,7 +84,7 @@ std::unique_ptr<Simulation> Simulation::Create(const SimulationOptions& options,
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() = default;
 
-bool Simulation::Reset(const std::string& pose, std::uint64_t seed, SimError* error) {
+bool Simulation::Reset(const std::string& pose, std::uint64_t seed, ApiError* error) {
   if (impl_->scene->KeyframeOf(pose) < 0) {
     *error = {"bad_request", "pose must be one of stand, single_support_left, single_support_right",
               "pose"};
@@ -97,7 +97,7 @@ bool Simulation::Reset(const std::string& pose, std::uint64_t seed, SimError* er
   return true;
 }
 
-bool Simulation::SetObjects(const std::vector<ObjectSpec>& objects, SimError* error) {
+bool Simulation::SetObjects(const std::vector<ObjectSpec>& objects, ApiError* error) {
   std::string message;
   if (!impl_->Rebuild(objects, impl_->options.profile, &message)) {
     *error = {"bad_request", message, "objects"};
@@ -107,13 +107,13 @@ bool Simulation::SetObjects(const std::vector<ObjectSpec>& objects, SimError* er
   return true;
 }
 
-bool Simulation::SetController(const FallControllerConfig& config, SimError* /*error*/) {
+bool Simulation::SetController(const FallControllerConfig& config, ApiError* /*error*/) {
   impl_->options.controller = config;
   impl_->controller->SetConfig(config);
   return true;
 }
 
-bool Simulation::SetProfile(const Profile& profile, SimError* error) {
+bool Simulation::SetProfile(const Profile& profile, ApiError* error) {
   const double dt = impl_->world->timestep_s();
   const double ratio = profile.control_period_s / dt;
   if (!(ratio >= 1.0 - 1e-9) || std::abs(ratio - std::round(ratio)) > 1e-6) {
@@ -124,10 +124,14 @@ bool Simulation::SetProfile(const Profile& profile, SimError* error) {
     return false;
   }
   std::string message;
-  return impl_->Rebuild(impl_->options.objects, profile, &message);
+  if (!impl_->Rebuild(impl_->options.objects, profile, &message)) {
+    *error = {"bad_request", "profile: the simulation could not be rebuilt: " + message, "profile"};
+    return false;
+  }
+  return true;
 }
 
-int Simulation::Push(const PushSpec& push, SimError* error) {
+int Simulation::Push(const PushSpec& push, ApiError* error) {
   Impl& s = *impl_;
   const mjModel* m = s.world->model();
   const int body = mj_name2id(m, mjOBJ_BODY, push.body.c_str());
@@ -158,7 +162,7 @@ int Simulation::Push(const PushSpec& push, SimError* error) {
 
 bool Simulation::StepControl() {
   Impl& s = *impl_;
-  s.robot->ReadSensors(s.sensors);
+  (void)s.robot->ReadSensors(s.sensors);  // the simulated robot is always there
   s.controller->Update(s.sensors, s.Truth(), s.command);
   s.robot->WriteCommand(s.command);
   const FallStatus& status = s.controller->status();
@@ -184,11 +188,7 @@ bool Simulation::StepControl() {
       return false;
     }
   }
-  const bool was_active = s.recorder.active();
   s.recorder.Tick(*s.world, s.controller->state(), status, s.world->push().active);
-  if (was_active && s.recorder.finished() && s.sink) {
-    s.sink(TrialEvent{s.world->time_s(), "trial_done", {}});
-  }
   return true;
 }
 
@@ -209,7 +209,6 @@ const FallControllerConfig& Simulation::controller_config() const {
 const std::vector<ObjectSpec>& Simulation::objects() const { return impl_->scene->objects; }
 const Profile& Simulation::profile() const { return impl_->options.profile; }
 const std::string& Simulation::pose() const { return impl_->pose; }
-bool Simulation::TrialActive() const { return impl_->recorder.active(); }
 bool Simulation::TrialFinished() const { return impl_->recorder.finished(); }
 
 std::optional<TrialResult> Simulation::TakeFinishedTrial() {
@@ -260,9 +259,9 @@ void Simulation::FillSnapshot(Snapshot& out) const {
   }
 }
 
-Simulation::ModelInfo Simulation::DescribeModel() const {
+ModelDescription Simulation::DescribeModel() const {
   const mjModel* m = impl_->world->model();
-  ModelInfo info;
+  ModelDescription info;
   auto name_of = [m](int type, int id) {
     const char* n = mj_id2name(m, type, id);
     return std::string(n ? n : "");

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "server/backend/backend_types.h"
 #include "server/common/build_paths.h"
-#include "server/sim/sim_types.h"
 
 namespace safefall {
 
@@ -21,13 +21,6 @@ struct SimulationOptions {
   Profile profile;
   FallControllerConfig controller;
   std::vector<ObjectSpec> objects;
-};
-
-// Validation failure of a command, in the API's error vocabulary (docs/api.md *Errors*).
-struct SimError {
-  std::string code;     // "bad_request" | "conflict" | ...
-  std::string message;  // names the field
-  std::string field;
 };
 
 class Simulation {
@@ -39,14 +32,14 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   // Commands. Each validates first and changes nothing on error (returns false, fills *error).
-  [[nodiscard]] bool Reset(const std::string& pose, std::uint64_t seed, SimError* error);
-  [[nodiscard]] bool SetObjects(const std::vector<ObjectSpec>& objects, SimError* error);
-  [[nodiscard]] bool SetController(const FallControllerConfig& config, SimError* error);
-  [[nodiscard]] bool SetProfile(const Profile& profile, SimError* error);
+  [[nodiscard]] bool Reset(const std::string& pose, std::uint64_t seed, ApiError* error);
+  [[nodiscard]] bool SetObjects(const std::vector<ObjectSpec>& objects, ApiError* error);
+  [[nodiscard]] bool SetController(const FallControllerConfig& config, ApiError* error);
+  [[nodiscard]] bool SetProfile(const Profile& profile, ApiError* error);
   // Bound on a trial's length after its push [s]: the trial ends then (fell = false if still up).
   void SetTrialMaxTime(double max_time_s);
   // Starts a push now; returns its id (>0) or 0 on error.
-  [[nodiscard]] int Push(const PushSpec& push, SimError* error);
+  [[nodiscard]] int Push(const PushSpec& push, ApiError* error);
 
   // Advances one control period. Returns false if the physics diverged (then it was reset).
   bool StepControl();
@@ -68,39 +61,17 @@ class Simulation {
   const Profile& profile() const;
   const std::string& pose() const;
 
-  // The trial of the latest push: in progress until `TrialFinished()`.
-  bool TrialActive() const;
+  // The trial of the latest push has ended (its result is ready for TakeFinishedTrial).
   bool TrialFinished() const;
   // Moves the finished trial's result out (source "live"); empty optional if none is ready.
   std::optional<TrialResult> TakeFinishedTrial();
 
-  // Called on the ticking thread for each event ("fall_detected", "action_started", "fallen",
-  // "sim_diverged", ...). Keep it cheap and non-blocking.
+  // Called on the ticking thread for each event ("reset", "push_started", "fall_detected",
+  // "action_started", "fallen", "sim_diverged"). Keep it cheap and non-blocking.
   void SetEventSink(std::function<void(const TrialEvent&)> sink);
 
-  // Scene description for the viewer (docs/api.md GET /api/v1/model) in plain structs.
-  struct GeomInfo {
-    std::string name;  // MJCF name ("" if unnamed); objects are "object:<object name>"
-    std::string body;  // "world" for static geoms
-    std::string type;  // box | sphere | capsule | cylinder | plane
-    std::vector<double> size;
-    Eigen::Vector3d pos = Eigen::Vector3d::Zero();  // in the body frame
-    Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
-    Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1};
-  };
-  struct BodyInfo {
-    std::string name, parent;
-  };
-  struct JointInfo {
-    std::string name;
-    double lo_rad, hi_rad;
-  };
-  struct ModelInfo {
-    std::vector<BodyInfo> bodies;
-    std::vector<GeomInfo> geoms;
-    std::vector<JointInfo> joints;
-  };
-  ModelInfo DescribeModel() const;
+  // Scene description for the viewer (docs/api.md GET /api/v1/model).
+  ModelDescription DescribeModel() const;
 
   struct Impl;
 
@@ -112,10 +83,10 @@ class Simulation {
 // Runs one headless push trial to its end (free-running, deterministic for a given request).
 // Returns false and fills *error on invalid requests or model load failure.
 [[nodiscard]] bool RunTrial(const TrialRequest& request, const std::string& model_dir,
-                            TrialResult* result, SimError* error);
+                            TrialResult* result, ApiError* error);
 // The same on an existing Simulation (reconfigured as the request says, then reset): sweep
 // workers reuse one Simulation per thread. Gives the same result as RunTrial.
 [[nodiscard]] bool RunTrialOn(Simulation& sim, const TrialRequest& request, TrialResult* result,
-                              SimError* error);
+                              ApiError* error);
 
 }  // namespace safefall

@@ -95,7 +95,7 @@ void RunSweep(const std::vector<SweepItem>& items, const std::string& model_dir,
       if (cancel && cancel->load()) return;
       SweepOutcome out;
       out.item = items[i];
-      SimError error;
+      ApiError error;
       if (!sim) {
         SimulationOptions options;
         options.model_dir = model_dir;

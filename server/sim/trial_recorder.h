@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "controller/estimation/robot_state.h"
+#include "server/backend/backend_types.h"
 #include "server/sim/mujoco_world.h"
-#include "server/sim/sim_types.h"
 
 namespace safefall {
 

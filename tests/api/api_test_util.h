@@ -24,6 +24,7 @@
 #include "server/session/live_session.h"
 #include "server/session/trial_runner.h"
 #include "server/session/trial_store.h"
+#include "server/sim/sim_backend.h"
 
 namespace safefall::testing {
 
@@ -44,20 +45,32 @@ inline std::vector<ObjectSpec> DefaultTestObjects() {
   return {o};
 }
 
+// The simulator backend of the test servers (with the default test objects unless given).
+inline std::unique_ptr<LiveBackend> MakeSimBackend(SimBackendOptions options) {
+  if (options.sim.objects.empty()) options.sim.objects = DefaultTestObjects();
+  std::string error;
+  auto backend = SimBackend::Create(options, &error);
+  if (!backend) ADD_FAILURE() << "SimBackend::Create: " << error;
+  return backend;
+}
+
 // The whole server, as `safefall serve` assembles it.
 class TestServer {
  public:
-  explicit TestServer(ApiServerOptions options = {}, LiveSessionOptions live_options = {},
+  explicit TestServer(ApiServerOptions options = {}, SimBackendOptions backend_options = {},
                       std::size_t max_trials = 100)
+      : TestServer(options, MakeSimBackend(backend_options), max_trials) {}
+  // The same over any live backend.
+  TestServer(ApiServerOptions options, std::unique_ptr<LiveBackend> backend,
+             std::size_t max_trials = 100)
       : store_(max_trials) {
     options.port = 0;
-    if (live_options.sim.objects.empty()) live_options.sim.objects = DefaultTestObjects();
     std::string error;
-    live_ = LiveSession::Create(live_options, &store_, &error);
-    if (!live_) {
-      ADD_FAILURE() << "LiveSession::Create: " << error;
+    if (!backend) {
+      ADD_FAILURE() << "no backend";
       return;
     }
+    live_ = LiveSession::Create(LiveSessionOptions{}, std::move(backend), &store_);
     runner_ = std::make_unique<TrialRunner>(TrialRunnerOptions{}, &store_);
     service_ =
         std::make_unique<ApiService>(ApiServiceOptions{}, live_.get(), &store_, runner_.get());

@@ -399,8 +399,9 @@ TEST(HttpSecurity, NonLoopbackBindNeedsAToken) {
   options.host = "0.0.0.0";
   TrialStore store;
   std::string e;
-  auto live = LiveSession::Create(LiveSessionOptions{}, &store, &e);
-  ASSERT_NE(live, nullptr) << e;
+  auto backend = SimBackend::Create(SimBackendOptions{}, &e);
+  ASSERT_NE(backend, nullptr) << e;
+  auto live = LiveSession::Create(LiveSessionOptions{}, std::move(backend), &store);
   TrialRunner runner(TrialRunnerOptions{}, &store);
   ApiService service(ApiServiceOptions{}, live.get(), &store, &runner);
   ApiServer server(options, &service);

@@ -14,7 +14,7 @@ TEST(TrialReplayJson, FramesAndPredictedTimeAreEncoded) {
   request.push.force_N = 20;
   request.push.duration_s = 0.3;
   TrialResult result;
-  SimError error;
+  ApiError error;
   ASSERT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   const nlohmann::json j = ToJson(result);
   ASSERT_TRUE(j["frames"].is_array());

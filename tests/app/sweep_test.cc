@@ -84,7 +84,7 @@ TEST(Sweep, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(one, two);
   // A reused Simulation gives the same result as a fresh one.
   TrialResult fresh;
-  SimError error;
+  ApiError error;
   ASSERT_TRUE(RunTrial(items[2].request, DefaultModelDir(), &fresh, &error));
   EXPECT_EQ(fresh.fall_heading_deg.value_or(1e9), one[2].second);
 }

@@ -33,7 +33,7 @@ TEST(EstimatorFallback, TracksTheCoMThroughAForwardFallAt30Hz) {
   SensorFrame s;
   GroundTruth t;
   RobotState est, truth;
-  robot.ReadSensors(s);
+  (void)robot.ReadSensors(s);  // the simulated robot is always read
   ASSERT_TRUE(truth_reader.ReadGroundTruth(t));
   fallback.Reset(s, nullptr, est);
   oracle.Reset(s, &t, truth);
@@ -43,7 +43,7 @@ TEST(EstimatorFallback, TracksTheCoMThroughAForwardFallAt30Hz) {
                   Eigen::Vector3d(d->xipos + 3 * scene->torso_body), 1.0);
   int compared = 0;
   for (int k = 0; k < 60; ++k) {
-    robot.ReadSensors(s);
+    (void)robot.ReadSensors(s);  // the simulated robot is always read
     ASSERT_TRUE(truth_reader.ReadGroundTruth(t));
     fallback.Update(s, nullptr, est);
     oracle.Update(s, &t, truth);

@@ -72,7 +72,7 @@ TEST(Scenario, RandomPushesTriggerIfAndOnlyIfTheRobotFalls) {
     req.push.force_N = force(rng);
     req.push.duration_s = duration(rng);
     TrialResult r;
-    SimError e;
+    ApiError e;
     ASSERT_TRUE(RunTrial(req, DefaultModelDir(), &r, &e)) << e.message;
     EXPECT_EQ(r.trigger_time_s.has_value(), r.fell)
         << req.push.heading_deg << "° " << req.push.force_N << " N " << req.push.duration_s << " s";

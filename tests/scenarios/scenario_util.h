@@ -16,7 +16,7 @@ namespace safefall {
 
 inline TrialResult RunScenario(const TrialRequest& request, const std::string& label) {
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   if (const char* dir = std::getenv("SAFEFALL_TRIAL_DUMP_DIR")) {
     std::ofstream(std::string(dir) + "/" + label + ".json") << TrialToJson(result, label).dump();
@@ -42,7 +42,7 @@ inline double SmallestToppling_N(const std::string& pose, double heading_deg, do
   for (int i = 0; i < iterations; ++i) {
     const double mid = 0.5 * (lo_N + hi_N);
     TrialResult r;
-    SimError e;
+    ApiError e;
     if (!RunTrial(SteadyPush(pose, heading_deg, mid), DefaultModelDir(), &r, &e)) return hi_N;
     (r.fell ? hi_N : lo_N) = mid;
   }

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "server/api/json_codec.h"
-#include "server/sim/sim_types.h"
+#include "server/backend/backend_types.h"
 
 namespace safefall {
 

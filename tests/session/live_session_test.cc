@@ -4,17 +4,21 @@
 #include "server/session/live_session.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <future>
 #include <mutex>
 #include <set>
 #include <thread>
 
+#include "server/common/build_paths.h"
 #include "server/session/trial_runner.h"
 #include "server/session/trial_store.h"
+#include "server/sim/sim_backend.h"
 
 namespace safefall {
 namespace {
@@ -37,9 +41,9 @@ class LiveSessionTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string error;
-    LiveSessionOptions options;
-    live_ = LiveSession::Create(options, &store_, &error);
-    ASSERT_NE(live_, nullptr) << error;
+    auto backend = SimBackend::Create(SimBackendOptions{}, &error);
+    ASSERT_NE(backend, nullptr) << error;
+    live_ = LiveSession::Create(LiveSessionOptions{}, std::move(backend), &store_);
     live_->SetEventSink([this](const SessionEvent& e) {
       std::lock_guard<std::mutex> lock(events_mutex_);
       events_.push_back(e);
@@ -261,6 +265,45 @@ TEST_F(LiveSessionTest, LivePushProducesAStoredLiveTrial) {
   EXPECT_FALSE(stored->com_track.empty());
 }
 
+// Defect 4 (issue 12): a push on a robot that has already fallen must not emit a second
+// "fallen": the backend's control loop is the one emitter, on the phase change only.
+TEST_F(LiveSessionTest, PushOnAFallenRobotEmitsNoSecondFallen) {
+  live_->Start();
+  PushSpec push;
+  push.heading_deg = 0;
+  push.force_N = 60;
+  push.duration_s = 0.25;
+  ASSERT_TRUE(Await([&](LiveSession::Done d) { live_->Push(push, std::move(d)); }).ok());
+  ASSERT_TRUE(WaitForEvent("fallen", 30s)) << "the robot never fell";
+  ASSERT_TRUE(WaitForEvent("trial_done", 30s));
+  ASSERT_TRUE(Await([&](LiveSession::Done d) { live_->Push(push, std::move(d)); }).ok());
+  std::this_thread::sleep_for(600ms);  // the second trial ends at once: the robot lies already
+  std::lock_guard<std::mutex> lock(events_mutex_);
+  int fallen = 0, pushes = 0;
+  for (const SessionEvent& e : events_) {
+    fallen += e.event == "fallen";
+    pushes += e.event == "push_started";
+  }
+  EXPECT_EQ(pushes, 2);
+  EXPECT_EQ(fallen, 1) << "a spurious fallen after the second push";
+}
+
+// One emitter per event: each finished live trial is announced exactly once.
+TEST_F(LiveSessionTest, EachLiveTrialIsAnnouncedOnce) {
+  live_->Start();
+  PushSpec push;
+  push.force_N = 60;
+  push.duration_s = 0.25;
+  ASSERT_TRUE(Await([&](LiveSession::Done d) { live_->Push(push, std::move(d)); }).ok());
+  ASSERT_TRUE(WaitForEvent("trial_done", 30s));
+  std::this_thread::sleep_for(300ms);
+  std::lock_guard<std::mutex> lock(events_mutex_);
+  int done = 0;
+  for (const SessionEvent& e : events_) done += e.event == "trial_done";
+  EXPECT_EQ(done, 1);
+  EXPECT_EQ(store_.List().size(), 1u);
+}
+
 TEST(TrialStore, KeepsTheMostRecentWithIncreasingIds) {
   TrialStore store(3);
   for (int i = 0; i < 5; ++i) store.Add(TrialResult{});
@@ -301,14 +344,14 @@ TEST_F(LiveSessionTest, TrialRunnerRunsOffTheLoopAndNeverDisturbsIt) {
   request.push.duration_s = 0.2;
   request.max_time_s = 1.0;
   const LiveConfig before = live_->Config();
-  std::promise<std::pair<std::shared_ptr<const TrialResult>, SimError>> promise;
+  std::promise<std::pair<std::shared_ptr<const TrialResult>, ApiError>> promise;
   auto future = promise.get_future();
   const double live_t0 = live_->LatestSnapshot()->time_s;
-  ASSERT_TRUE(runner.Submit(request, [&](std::shared_ptr<const TrialResult> r, SimError e) {
+  ASSERT_TRUE(runner.Submit(request, [&](std::shared_ptr<const TrialResult> r, ApiError e) {
     promise.set_value({std::move(r), std::move(e)});
   }));
   // The queue holds one: a second trial is refused while the first runs.
-  EXPECT_FALSE(runner.Submit(request, [](std::shared_ptr<const TrialResult>, SimError) {}));
+  EXPECT_FALSE(runner.Submit(request, [](std::shared_ptr<const TrialResult>, ApiError) {}));
   ASSERT_EQ(future.wait_for(60s), std::future_status::ready);
   auto [result, error] = future.get();
   ASSERT_NE(result, nullptr) << error.message;
@@ -318,6 +361,40 @@ TEST_F(LiveSessionTest, TrialRunnerRunsOffTheLoopAndNeverDisturbsIt) {
   EXPECT_GT(live_->LatestSnapshot()->time_s, live_t0);
   EXPECT_FALSE(live_->LatestSnapshot()->push.has_value());
   EXPECT_EQ(live_->Config().pose, before.pose);
+}
+
+}  // namespace
+}  // namespace safefall
+
+namespace safefall {
+namespace {
+
+// Defect 2 (issue 12): a profile change whose rebuild fails is an error, and changes nothing
+// (the old code reported success). The rebuild fails here because the model files are gone.
+TEST(LiveSessionProfile, FailedRebuildIsReportedAndChangesNothing) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("safefall_profile_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const char* f : {"scene.xml", "nao.xml"}) {
+    std::filesystem::copy_file(std::filesystem::path(DefaultModelDir()) / f, dir / f,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  SimBackendOptions options;
+  options.sim.model_dir = dir.string();
+  std::string error;
+  auto backend = SimBackend::Create(options, &error);
+  ASSERT_NE(backend, nullptr) << error;
+  std::filesystem::remove_all(dir);
+  TrialStore store;
+  auto live = LiveSession::Create(LiveSessionOptions{}, std::move(backend), &store);
+  live->Start();
+  Profile hw = Profile::NaoHardware();
+  const CommandOutcome o = Await([&](LiveSession::Done d) { live->SetProfile(hw, std::move(d)); });
+  EXPECT_FALSE(o.ok()) << "a failed profile change reported success";
+  EXPECT_EQ(o.error.code, "bad_request");
+  EXPECT_EQ(o.error.field, "profile");
+  EXPECT_EQ(live->Config().profile.name, "ideal");
+  live->Stop();
 }
 
 }  // namespace

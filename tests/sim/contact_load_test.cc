@@ -33,7 +33,7 @@ TEST(ContactLoad, HardFallsAmongObjectsUseAtMostHalfTheSceneBuffers) {
     FallControllerConfig config;
     config.support_action = s.action;
     config.inertia_shaping = s.inertia_shaping;
-    SimError err;
+    ApiError err;
     ASSERT_TRUE(sim->SetController(config, &err)) << err.message;
     for (const char* pose : {"stand", "single_support_left"}) {
       for (double heading = -180.0; heading < 180.0; heading += 90.0) {

@@ -54,8 +54,8 @@ TEST(SimRobot, HardwareProfileHidesJointVelocitiesAndAddsNoise) {
   testing::ContractBackend ideal = MakeIdeal();
   testing::ContractBackend hw = MakeHardware();
   SensorFrame a, b;
-  ideal.robot->ReadSensors(a);
-  hw.robot->ReadSensors(b);
+  (void)ideal.robot->ReadSensors(a);  // the simulated robot is always read
+  (void)hw.robot->ReadSensors(b);     // the simulated robot is always read
   EXPECT_TRUE(a.has_qdot);
   EXPECT_FALSE(b.has_qdot);
   double diff = 0;
@@ -69,7 +69,7 @@ TEST(SimRobot, CommandLatencyDelaysTheActuators) {
   p.command_latency_s = 0.02;
   testing::ContractBackend b = MakeBackend(p, "latency");
   SensorFrame s;
-  b.robot->ReadSensors(s);
+  (void)b.robot->ReadSensors(s);  // the simulated robot is always read
   auto* robot = static_cast<SimRobot*>(b.robot.get());
   const JointVector before = robot->applied_target_rad();
   JointCommand cmd;

@@ -16,7 +16,7 @@ namespace {
 
 TrialResult RunOrFail(const TrialRequest& request) {
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   return result;
 }
@@ -100,7 +100,7 @@ TEST(Trial, UnknownPoseIsRejected) {
   TrialRequest req = PushFrom(0.0);
   req.pose = "handstand";
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_FALSE(RunTrial(req, DefaultModelDir(), &result, &error));
   EXPECT_EQ(error.field, "pose");
 }
@@ -109,14 +109,14 @@ TEST(Trial, UnknownBodyIsRejected) {
   TrialRequest req = PushFrom(0.0);
   req.push.body = "tail";
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_FALSE(RunTrial(req, DefaultModelDir(), &result, &error));
   EXPECT_EQ(error.code, "not_found");
 }
 
 TEST(Trial, MissingModelReportsMujocoError) {
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_FALSE(RunTrial(PushFrom(0.0), "/nonexistent", &result, &error));
   EXPECT_NE(error.message.find("/nonexistent"), std::string::npos);
 }
@@ -152,7 +152,7 @@ TEST(Simulation, LivePushYieldsATrialResult) {
   PushSpec push;
   push.force_N = 20;
   push.duration_s = 0.3;
-  SimError serr;
+  ApiError serr;
   ASSERT_GT(sim->Push(push, &serr), 0);
   for (int i = 0; i < 4000 && !sim->TrialFinished(); ++i) sim->StepControl();
   auto r = sim->TakeFinishedTrial();

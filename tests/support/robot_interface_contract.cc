@@ -29,9 +29,9 @@ TEST_P(RobotInterfaceContract, CapabilitiesAreSane) {
 TEST_P(RobotInterfaceContract, SensorsAreFiniteAndTimeAdvances) {
   ContractBackend b = GetParam()();
   SensorFrame first, later;
-  b.robot->ReadSensors(first);
+  ASSERT_EQ(b.robot->ReadSensors(first), SensorRead::kFresh);
   b.advance(0.1);
-  b.robot->ReadSensors(later);
+  ASSERT_EQ(b.robot->ReadSensors(later), SensorRead::kFresh);
   EXPECT_NEAR(later.time_s - first.time_s, 0.1, 0.011);
   for (int j = 0; j < kNumJoints; ++j) EXPECT_TRUE(std::isfinite(later.q_rad[j])) << kJointNames[j];
   for (int f = 0; f < kNumFsrs; ++f) EXPECT_GE(later.fsr_N[f], 0.0) << kFsrNames[f];
@@ -41,14 +41,28 @@ TEST_P(RobotInterfaceContract, SensorsAreFiniteAndTimeAdvances) {
   EXPECT_EQ(later.has_yaw, b.robot->GetCapabilities().has_yaw);
 }
 
+// Freshness: every new reading has a larger sequence number; its age is small and never negative.
+TEST_P(RobotInterfaceContract, ReadingsCarrySequenceAndAge) {
+  ContractBackend b = GetParam()();
+  SensorFrame first, later;
+  ASSERT_EQ(b.robot->ReadSensors(first), SensorRead::kFresh);
+  b.advance(0.05);
+  ASSERT_EQ(b.robot->ReadSensors(later), SensorRead::kFresh);
+  EXPECT_GT(first.sequence, 0u) << b.name;
+  EXPECT_GT(later.sequence, first.sequence) << b.name;
+  EXPECT_GE(first.age_s, 0.0);
+  EXPECT_GE(later.age_s, 0.0);
+  EXPECT_LT(later.age_s, 0.1);  // older than that is a lost link, not a reading
+}
+
 TEST_P(RobotInterfaceContract, StandingRobotFeelsGravityOnImuAndFeet) {
   ContractBackend b = GetParam()();
   b.advance(0.3);
   SensorFrame s;
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   EXPECT_NEAR(s.accel_T_m_s2.norm(), 9.81, 0.5);
-  EXPECT_GT(s.accel_T_m_s2.z(),
-            9.0);  // +z up when upright (MuJoCo convention, SOURCES.md *Sensors*)
+  // +z up when upright (MuJoCo's convention; the real NAO's is negative, SOURCES.md *Sensors*).
+  EXPECT_GT(s.accel_T_m_s2.z(), 9.0);
   EXPECT_NEAR(SumFsr(s), 5.305 * 9.81, 0.1 * 5.305 * 9.81);
   EXPECT_LT(std::abs(s.roll_rad), 0.05);
   EXPECT_LT(std::abs(s.pitch_rad), 0.05);
@@ -57,7 +71,7 @@ TEST_P(RobotInterfaceContract, StandingRobotFeelsGravityOnImuAndFeet) {
 TEST_P(RobotInterfaceContract, CommandMovesJointNoFasterThanItsSpeedLimit) {
   ContractBackend b = GetParam()();
   SensorFrame s;
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   JointCommand cmd;
   cmd.q_target_rad = s.q_rad;
   const double start = s.q_rad[kLShoulderPitch];
@@ -68,7 +82,7 @@ TEST_P(RobotInterfaceContract, CommandMovesJointNoFasterThanItsSpeedLimit) {
     b.robot->WriteCommand(cmd);
     b.advance(period);
   }
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   const double moved = start - s.q_rad[kLShoulderPitch];
   EXPECT_GT(moved, 0.05) << "the joint did not follow the command";
   EXPECT_LE(moved, kJointMaxSpeed_rad_s[kLShoulderPitch] * (horizon_s + 2 * period) + 0.01);
@@ -77,7 +91,7 @@ TEST_P(RobotInterfaceContract, CommandMovesJointNoFasterThanItsSpeedLimit) {
 TEST_P(RobotInterfaceContract, RightHipYawPitchFollowsTheLeftOne) {
   ContractBackend b = GetParam()();
   SensorFrame s;
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   JointCommand cmd;
   cmd.q_target_rad = s.q_rad;
   cmd.q_target_rad[kLHipYawPitch] = -0.2;
@@ -87,7 +101,7 @@ TEST_P(RobotInterfaceContract, RightHipYawPitchFollowsTheLeftOne) {
     b.robot->WriteCommand(cmd);
     b.advance(period);
   }
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   EXPECT_LT(s.q_rad[kLHipYawPitch], -0.1);
   EXPECT_NEAR(s.q_rad[kRHipYawPitch], s.q_rad[kLHipYawPitch], 0.01);
 }
@@ -95,7 +109,7 @@ TEST_P(RobotInterfaceContract, RightHipYawPitchFollowsTheLeftOne) {
 TEST_P(RobotInterfaceContract, ZeroStiffnessLetsTheRobotCollapse) {
   ContractBackend b = GetParam()();
   SensorFrame s;
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   const double knee = s.q_rad[kLKneePitch];
   JointCommand cmd;
   cmd.q_target_rad = s.q_rad;
@@ -105,7 +119,7 @@ TEST_P(RobotInterfaceContract, ZeroStiffnessLetsTheRobotCollapse) {
     b.robot->WriteCommand(cmd);
     b.advance(period);
   }
-  b.robot->ReadSensors(s);
+  ASSERT_EQ(b.robot->ReadSensors(s), SensorRead::kFresh);
   EXPECT_GT(std::abs(s.q_rad[kLKneePitch] - knee), 0.05) << "limp joints should give way";
 }
 

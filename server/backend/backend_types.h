@@ -1,5 +1,6 @@
-// Plain data exchanged between the simulation, the session loop, the CLI and the API:
-// pushes, objects, trial requests and results, live snapshots. No behaviour here; JSON lives in
+// Plain data exchanged between a live backend, the session loop, headless trials, the CLI and the
+// API: the API's error, pushes, objects, trial requests and results, live snapshots, the scene
+// description and what a backend can do. No behaviour here; JSON lives in
 // server/api/json_codec.h. Units in names; headings are API headings (controller/heading.h).
 #pragma once
 
@@ -15,6 +16,65 @@
 #include "controller/robot_interface.h"
 
 namespace safefall {
+
+// The API's error (docs/api.md *Errors*): `code` is one of bad_request, not_found,
+// method_not_allowed, conflict, payload_too_large, unauthorized, backend_unavailable (and
+// forbidden for a rejected Origin); `message` names the field; `field` is the offending field (""
+// if none).
+struct ApiError {
+  std::string code;  // empty: no error
+  std::string message;
+  std::string field;
+};
+
+// What a live backend is and can do (docs/api.md *Capabilities*: /health, /model, WS hello).
+struct BackendCapabilities {
+  std::string backend = "sim";      // "sim" or the robot's kind ("nao", ...)
+  bool has_ground_truth = false;    // knows the exact state (trials are measured exactly)
+  bool can_push = false;            // POST /push applies a force in its physics
+  bool can_reset = false;           // POST /reset puts the robot in a pose
+  bool can_pause = false;           // POST /sim: pause, resume, step, set_speed
+  bool objects_in_physics = false;  // objects are bodies the robot can hit (else: planner only)
+  double control_period_s = 0.001;  // one control tick
+};
+
+// The scene for the viewer (GET /api/v1/model) in plain structs.
+struct GeomInfo {
+  std::string name;  // model name ("" if unnamed); objects are "object:<object name>"
+  std::string body;  // "world" for static geoms
+  std::string type;  // box | sphere | capsule | cylinder | plane
+  std::vector<double> size;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();  // in the body frame
+  Eigen::Vector4d quat_wxyz{1, 0, 0, 0};
+  Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1};
+};
+struct BodyInfo {
+  std::string name, parent;
+};
+struct JointInfo {
+  std::string name;
+  double lo_rad, hi_rad;
+};
+struct ModelDescription {
+  std::vector<BodyInfo> bodies;
+  std::vector<GeomInfo> geoms;
+  std::vector<JointInfo> joints;
+};
+
+// POST /api/v1/sim (docs/api.md): pause | resume | step | set_speed (backends that can pause).
+struct SimCommand {
+  enum class Action { kPause, kResume, kStep, kSetSpeed };
+  Action action = Action::kPause;
+  int steps = 1;       // control periods to advance; only with kStep (requires paused)
+  double speed = 1.0;  // wall-clock factor; only with kSetSpeed
+};
+
+// The pacing state of the live loop (the result of POST /api/v1/sim).
+struct SimStatus {
+  bool paused = false;
+  double speed = 1.0;
+  double time_s = 0.0;
+};
 
 inline constexpr const char* kPoseNames[] = {"stand", "single_support_left",
                                              "single_support_right"};
