@@ -47,10 +47,15 @@ function(safefall_library name)
   target_compile_definitions(${name} PUBLIC SAFEFALL_VERSION="${PROJECT_VERSION}")
 endfunction()
 
-# Layers (docs/architecture.md *Layers*). controller/ never links Beast.
+# Layers (docs/architecture.md *Layers*; tests/CMakeLists.txt `layering` checks the includes).
+# controller/ never links Beast. The interface every backend and the solver share is header-only:
+# controller/robot_interface.h, joint_speed_limits.h, profile.h, heading.h.
+add_library(safefall_interface INTERFACE)
+target_include_directories(safefall_interface INTERFACE ${CMAKE_SOURCE_DIR})
+target_link_libraries(safefall_interface INTERFACE Eigen3::Eigen)
 safefall_library(safefall_solver DIRS controller/solver
-  LIBS mujoco::mujoco Eigen3::Eigen)
-safefall_library(safefall_controller DIRS controller controller/estimation controller/fall
+  LIBS safefall_interface mujoco::mujoco Eigen3::Eigen)
+safefall_library(safefall_controller DIRS controller/estimation controller/fall
   LIBS safefall_solver)
 # The per-tick numeric kernels (fixed-size Eigen: kinematics, Jacobians, IK, the fall predictor)
 # gain from -O3's unrolling and vectorisation (docs/performance.md); the rest stays at the build

@@ -3,12 +3,17 @@
 // every backend honours it (docs/architecture.md *Profiles*).
 #pragma once
 
+#include <array>
 #include <string>
+#include <string_view>
 
 namespace safefall {
 
+// The profile names of the API, the one list (Ideal(), NaoHardware(), FromName and the parser).
+inline constexpr std::array<std::string_view, 2> kProfileNames = {"ideal", "nao_hardware"};
+
 struct Profile {
-  std::string name = "ideal";
+  std::string name{kProfileNames[0]};
   double control_period_s = 0.001;     // 1 kHz ideal, ≈ 1/30 s on the hardware
   double command_latency_s = 0.0;      // delay from WriteCommand to the actuators
   bool joint_velocities = true;        // ideal: exact q̇; hardware: angles only
@@ -32,7 +37,7 @@ inline Profile Profile::Ideal() { return Profile{}; }
 
 inline Profile Profile::NaoHardware() {
   Profile p;
-  p.name = "nao_hardware";
+  p.name = kProfileNames[1];
   p.control_period_s = 0.033;  // ≈ 30 Hz (paper Table I), a whole number of 1 ms physics steps
   p.command_latency_s = 0.02;  // ALMotion runs at 50 Hz (models/nao/SOURCES.md): ≈ one cycle late
   p.joint_velocities = false;
@@ -47,11 +52,11 @@ inline Profile Profile::NaoHardware() {
 }
 
 inline bool Profile::FromName(const std::string& name, Profile& out) {
-  if (name == "ideal") {
+  if (name == kProfileNames[0]) {
     out = Ideal();
     return true;
   }
-  if (name == "nao_hardware") {
+  if (name == kProfileNames[1]) {
     out = NaoHardware();
     return true;
   }

@@ -40,3 +40,13 @@ safefall_test_dir(scenario_tests DIR scenarios LIBS safefall_api TIMEOUT 900)
 
 # Python client tests and examples (clients/python), through Debian's python3.
 add_subdirectory(python)
+
+# The layering of docs/architecture.md (controller/ never includes server/, sim never the API,
+# the live session only LiveBackend, ...), on every #include; and the check's own self-test.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layering.py
+    ${CMAKE_SOURCE_DIR})
+  add_test(NAME layering_self_test
+    COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layering.py --self-test)
+endif()

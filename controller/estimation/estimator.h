@@ -1,7 +1,7 @@
 // Estimator: the one door through which the fall controller learns the robot's state (paper §III:
-// the controller only talks to an interface). Implementations: OracleEstimator (ground truth,
-// the paper's simulation, with an IMU + anchor-foot fallback, Eq. 10–13); a sensor-based IMU + FSR
-// estimator (paper §IV-B) is a later issue and plugs in here.
+// the controller only talks to an interface). Implementations: OracleEstimator (ground truth, the
+// paper's simulation) and ImuFsrEstimator (IMU + FSR anchor foot, paper §IV-B, Eq. 10–13); the
+// configuration chooses (make_estimator.h).
 //
 // Reads:   SensorFrame, optionally GroundTruth (null when the profile gives none).
 // Writes:  RobotState (every field, every tick). No heap allocation in Update.

@@ -2,6 +2,8 @@
 // `/api/v1/controller` and the snapshot's `controller` block).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string_view>
 
@@ -9,31 +11,20 @@ namespace safefall {
 
 enum class SupportAction { kNone, kLiftLeft, kLiftRight, kStepLeft, kStepRight, kAuto };
 
+// The API's names of the enums, in enum order: the one list the parsers, the encoders and
+// the docs' tests read (issue 12, defect 7).
+inline constexpr std::array<std::string_view, 6> kSupportActionNames = {
+    "none", "lift_left", "lift_right", "step_left", "step_right", "auto"};
+
 inline constexpr std::string_view SupportActionName(SupportAction a) {
-  switch (a) {
-    case SupportAction::kNone:
-      return "none";
-    case SupportAction::kLiftLeft:
-      return "lift_left";
-    case SupportAction::kLiftRight:
-      return "lift_right";
-    case SupportAction::kStepLeft:
-      return "step_left";
-    case SupportAction::kStepRight:
-      return "step_right";
-    case SupportAction::kAuto:
-      return "auto";
-  }
-  return "none";
+  return kSupportActionNames[static_cast<std::size_t>(a)];
 }
 
 // Returns false for an unknown name.
 [[nodiscard]] inline bool SupportActionFromName(std::string_view name, SupportAction& out) {
-  for (SupportAction a :
-       {SupportAction::kNone, SupportAction::kLiftLeft, SupportAction::kLiftRight,
-        SupportAction::kStepLeft, SupportAction::kStepRight, SupportAction::kAuto}) {
-    if (SupportActionName(a) == name) {
-      out = a;
+  for (std::size_t i = 0; i < kSupportActionNames.size(); ++i) {
+    if (kSupportActionNames[i] == name) {
+      out = static_cast<SupportAction>(i);
       return true;
     }
   }
@@ -50,18 +41,11 @@ struct FallControllerConfig {
 
 enum class FallPhase { kBalancing, kFalling, kActing, kFallen };
 
+inline constexpr std::array<std::string_view, 4> kFallPhaseNames = {"balancing", "falling",
+                                                                    "acting", "fallen"};
+
 inline constexpr std::string_view FallPhaseName(FallPhase p) {
-  switch (p) {
-    case FallPhase::kBalancing:
-      return "balancing";
-    case FallPhase::kFalling:
-      return "falling";
-    case FallPhase::kActing:
-      return "acting";
-    case FallPhase::kFallen:
-      return "fallen";
-  }
-  return "balancing";
+  return kFallPhaseNames[static_cast<std::size_t>(p)];
 }
 
 // What the controller publishes each tick.

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <span>
 
-#include "controller/estimation/oracle_estimator.h"
 #include "controller/heading.h"
 #include "controller/solver/inertia.h"
 #include "controller/solver/kinematics.h"
@@ -22,19 +21,26 @@
 namespace safefall {
 
 struct FallController::Impl {
-  explicit Impl(std::shared_ptr<const RobotModel> m)
+  Impl(std::shared_ptr<const RobotModel> m, EstimatorKind kind)
       : model(std::move(m)),
-        estimator(std::make_unique<OracleEstimator>(model)),
+        estimator(MakeEstimator(kind, model)),
         data(*model),
         predictor(params.predictor),
         planner(*model, predictor, params.planner),
         swing(*model, params.swing),
         shaper(*model, params.shaper) {}
 
-  void Rebuild() {
+  // The stateless part of the configuration: safe at any time.
+  void ApplyDetectorConfig() {
     FallDetectorConfig d = params.detector;
     d.trigger_lean_rad = config.trigger_lean_deg / kDegPerRad;
     detector.SetConfig(d);
+  }
+  // The parts built from params; replacing them mid-action would stop the swing (issue 12,
+  // defect 1), so it happens only while balancing.
+  void Rebuild() {
+    ApplyDetectorConfig();
+    rebuild_pending = false;
     predictor = FallPredictor(params.predictor);
     planner = SupportPlanner(*model, predictor, params.planner);
     swing = SwingLegTask(*model, params.swing);
@@ -163,16 +169,17 @@ struct FallController::Impl {
   Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
   double last_time_s = 0.0;
   FallTrigger last_trigger = FallTrigger::kNone;
+  bool rebuild_pending = false;
 };
 
 std::unique_ptr<FallController> FallController::Create(const std::string& robot_mjcf_path,
-                                                       std::string* error) {
+                                                       std::string* error, EstimatorKind kind) {
   RobotModelLoad load = RobotModel::Load(robot_mjcf_path);
   if (!load) {
     if (error) *error = load.error;
     return nullptr;
   }
-  auto impl = std::make_unique<Impl>(load.model);
+  auto impl = std::make_unique<Impl>(load.model, kind);
   impl->Rebuild();
   return std::unique_ptr<FallController>(new FallController(std::move(impl)));
 }
@@ -180,13 +187,22 @@ std::unique_ptr<FallController> FallController::Create(const std::string& robot_
 FallController::FallController(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 FallController::~FallController() = default;
 
+void FallController::SetEstimator(std::unique_ptr<Estimator> estimator) {
+  impl_->estimator = std::move(estimator);
+}
+std::shared_ptr<const RobotModel> FallController::model() const { return impl_->model; }
+
 void FallController::SetConfig(const FallControllerConfig& config) {
   impl_->config = config;
-  impl_->Rebuild();
+  impl_->ApplyDetectorConfig();
 }
 void FallController::SetParams(const FallControllerParams& params) {
   impl_->params = params;
-  impl_->Rebuild();
+  if (impl_->status.phase == FallPhase::kBalancing) {
+    impl_->Rebuild();
+  } else {
+    impl_->rebuild_pending = true;
+  }
 }
 const FallControllerParams& FallController::params() const { return impl_->params; }
 const SupportPlan& FallController::plan() const { return impl_->plan; }
@@ -198,6 +214,7 @@ void FallController::SetObjects(const std::vector<AvoidObject>& objects) {
 void FallController::Reset(const SensorFrame& sensors, const GroundTruth* truth,
                            const JointVector& q_hold_rad) {
   Impl& s = *impl_;
+  if (s.rebuild_pending) s.Rebuild();
   s.q_hold_rad = q_hold_rad;
   s.q_cmd = q_hold_rad;
   s.status = FallStatus{};

@@ -1,17 +1,23 @@
 // FallController: the paper's direction-changing fall controller behind RobotInterface.
 // Each tick: estimate → detect → predict → plan → execute, at the backend's control period.
 //
-// Reads: SensorFrame (+ GroundTruth where the profile allows it). Writes: JointCommand.
-// Params: FallControllerConfig (API /controller), avoid-objects (API /objects).
+// Reads: SensorFrame (+ GroundTruth where the profile allows it), through its Estimator.
+// Writes: JointCommand. Params: FallControllerConfig (API /controller), avoid-objects (API
+// /objects), FallControllerParams. Reconfiguration never disturbs an action in progress: the
+// config applies at once (it is read at the trigger), new params when balancing again.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "controller/estimation/estimator.h"
+#include "controller/estimation/make_estimator.h"
 #include "controller/estimation/robot_state.h"
+#include "controller/fall/avoid_object.h"
 #include "controller/fall/fall_config.h"
 #include "controller/fall/fall_detector.h"
+#include "controller/fall/fall_outcome.h"
 #include "controller/fall/fall_predictor.h"
 #include "controller/fall/inertia_shaper.h"
 #include "controller/fall/support_planner.h"
@@ -19,13 +25,6 @@
 #include "controller/robot_interface.h"
 
 namespace safefall {
-
-// An object the robot must not fall onto: a vertical cylinder on the floor.
-struct AvoidObject {
-  Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
-  double radius_m = 0.05;
-  double weight = 1.0;
-};
 
 // Tuning of every component (defaults are the documented values, docs/controller.md). The
 // user-facing switches stay in FallControllerConfig (API); trigger_lean_deg there overrides
@@ -36,8 +35,8 @@ struct FallControllerParams {
   SupportPlannerConfig planner;
   SwingLegTaskConfig swing;
   InertiaShaperConfig shaper;
-  double fallen_com_height_fraction = 0.45;  // fallen: CoM below this × its height at rest
-  double fallen_lean_rad = 1.2;              // … or the torso leaning more than this
+  double fallen_com_height_fraction = kFallenComHeightFraction;  // fallen: CoM below this × rest
+  double fallen_lean_rad = 1.2;      // … or the torso leaning more than this
   double catch_height_m = 0.035;     // an unloaded sole this low catches a tilt (trigger check)
   double rest_com_speed_m_s = 0.03;  // CoM slower than this while balancing: "at rest"
   double shaping_min_clearance_deg = 1e9;  // objects mode: shape whenever shaping is on
@@ -45,11 +44,16 @@ struct FallControllerParams {
 
 class FallController {
  public:
-  // Builds the robot model from the MJCF (models/nao/nao.xml). nullptr + *error on failure.
+  // Builds the robot model from the MJCF (models/nao/nao.xml) and the estimator `kind` on it.
+  // nullptr + *error on failure.
   static std::unique_ptr<FallController> Create(const std::string& robot_mjcf_path,
-                                                std::string* error);
+                                                std::string* error,
+                                                EstimatorKind kind = EstimatorKind::kOracle);
   ~FallController();
 
+  // Takes effect at the next Reset.
+  void SetEstimator(std::unique_ptr<Estimator> estimator);
+  std::shared_ptr<const RobotModel> model() const;
   void SetConfig(const FallControllerConfig& config);
   void SetParams(const FallControllerParams& params);
   const FallControllerParams& params() const;

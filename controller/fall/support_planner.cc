@@ -5,7 +5,6 @@
 #include <limits>
 #include <numbers>
 
-#include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
 #include "controller/solver/kinematics.h"
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "controller/estimation/robot_state.h"
+#include "controller/fall/avoid_object.h"
 #include "controller/fall/fall_config.h"
 #include "controller/fall/fall_predictor.h"
 #include "controller/solver/robot_model.h"
@@ -31,8 +32,6 @@
 #include "controller/solver/support_polygon.h"
 
 namespace safefall {
-
-struct AvoidObject;
 
 struct SupportPlannerConfig {
   double margin_s = 0.08;         // τ = predicted time to fall − margin (landing before impact)

@@ -109,11 +109,12 @@ std::string OneOf(const Range& names) {
   return s;
 }
 
-bool ReadEnum(const json& j, const Path& path, std::initializer_list<std::string_view> names,
-              std::string* out, ApiError* error) {
+template <typename Names>
+bool ReadEnum(const json& j, const Path& path, const Names& names, std::string* out,
+              ApiError* error) {
   if (j.is_string()) {
     const std::string& s = j.get_ref<const std::string&>();
-    if (std::find(names.begin(), names.end(), s) != names.end()) {
+    if (std::find(std::begin(names), std::end(names), s) != std::end(names)) {
       *out = s;
       return true;
     }
@@ -202,9 +203,7 @@ bool ParseControllerPatchAt(const json& j, const Path& path, ControllerPatch* ou
   }
   if ((v = Find(j, "support_action"))) {
     std::string name;
-    if (!ReadEnum(*v, path.Child("support_action"),
-                  {"none", "lift_left", "lift_right", "step_left", "step_right", "auto"}, &name,
-                  error)) {
+    if (!ReadEnum(*v, path.Child("support_action"), kSupportActionNames, &name, error)) {
       return false;
     }
     SupportAction a;
@@ -310,7 +309,7 @@ bool ParseProfileAt(const json& j, const Path& path, Profile* out, ApiError* err
   const json* v;
   std::string name;
   if (!(v = Find(j, "profile"))) return Missing(path.Child("profile"), error);
-  if (!ReadEnum(*v, path.Child("profile"), {"ideal", "nao_hardware"}, &name, error)) return false;
+  if (!ReadEnum(*v, path.Child("profile"), kProfileNames, &name, error)) return false;
   Profile p;
   if (!Profile::FromName(name, p)) return false;  // unreachable: names listed above
   struct NumberField {
@@ -435,8 +434,7 @@ bool ParseReset(const nlohmann::json& body, ResetRequest* out, ApiError* error) 
   ResetRequest r;
   const json* v;
   if (!(v = Find(body, "pose"))) return Missing(root.Child("pose"), error);
-  if (!ReadEnum(*v, root.Child("pose"), {kPoseNames[0], kPoseNames[1], kPoseNames[2]}, &r.pose,
-                error)) {
+  if (!ReadEnum(*v, root.Child("pose"), kPoseNames, &r.pose, error)) {
     return false;
   }
   if ((v = Find(body, "seed"))) {
@@ -500,14 +498,9 @@ bool ParseSimCommand(const nlohmann::json& body, SimCommand* out, ApiError* erro
   std::string action;
   const json* v;
   if (!(v = Find(body, "action"))) return Missing(root.Child("action"), error);
-  if (!ReadEnum(*v, root.Child("action"), {"pause", "resume", "step", "set_speed"}, &action,
-                error)) {
-    return false;
-  }
-  c.action = action == "pause"    ? SimCommand::Action::kPause
-             : action == "resume" ? SimCommand::Action::kResume
-             : action == "step"   ? SimCommand::Action::kStep
-                                  : SimCommand::Action::kSetSpeed;
+  if (!ReadEnum(*v, root.Child("action"), kSimActionNames, &action, error)) return false;
+  c.action = static_cast<SimCommand::Action>(
+      std::find(kSimActionNames.begin(), kSimActionNames.end(), action) - kSimActionNames.begin());
   if ((v = Find(body, "steps"))) {
     if (c.action != SimCommand::Action::kStep) {
       return Fail(error, root.Child("steps"), "steps is only allowed with action \"step\"");
@@ -545,9 +538,7 @@ bool ParseTrialRequest(const nlohmann::json& body, const TrialRequest& defaults,
   }
   TrialRequest r = defaults;
   const json* v;
-  if ((v = Find(body, "pose")) &&
-      !ReadEnum(*v, root.Child("pose"), {kPoseNames[0], kPoseNames[1], kPoseNames[2]}, &r.pose,
-                error)) {
+  if ((v = Find(body, "pose")) && !ReadEnum(*v, root.Child("pose"), kPoseNames, &r.pose, error)) {
     return false;
   }
   if (!(v = Find(body, "push"))) return Missing(root.Child("push"), error);
@@ -564,7 +555,7 @@ bool ParseTrialRequest(const nlohmann::json& body, const TrialRequest& defaults,
   if ((v = Find(body, "profile"))) {
     if (v->is_string()) {
       std::string name;
-      if (!ReadEnum(*v, root.Child("profile"), {"ideal", "nao_hardware"}, &name, error)) {
+      if (!ReadEnum(*v, root.Child("profile"), kProfileNames, &name, error)) {
         return false;
       }
       if (!Profile::FromName(name, r.profile)) return false;  // unreachable
@@ -620,10 +611,7 @@ bool ParseWsMessage(std::string_view text, WsRequest* out, ApiError* error) {
   const json* op = Find(j, "op");
   if (!op) return Missing(root.Child("op"), error);
   std::string name;
-  if (!ReadEnum(
-          *op, root.Child("op"),
-          {kWsOps[0], kWsOps[1], kWsOps[2], kWsOps[3], kWsOps[4], kWsOps[5], kWsOps[6], kWsOps[7]},
-          &name, error)) {
+  if (!ReadEnum(*op, root.Child("op"), kWsOps, &name, error)) {
     return false;
   }
   j.erase("op");

@@ -177,7 +177,6 @@ int RunServeCommand(int argc, char** argv) {
   ApiServiceOptions service_options;
   service_options.trial_defaults.profile = profile;
   ApiService service(service_options, live.get(), &store, &runner);
-  int status = 0;
   {
     ApiServer server(server_options, &service);
     if (!server.Listen(&error)) {
@@ -195,7 +194,7 @@ int RunServeCommand(int argc, char** argv) {
     live->Stop();
   }
   std::fputs("safefall serve: stopped\n", stderr);
-  return status;
+  return 0;
 }
 
 }  // namespace safefall

@@ -207,7 +207,7 @@ int RunSweepCommand(int argc, char** argv) {
       if (bad) return 2;
       spec.poses = Split(v);
       for (const std::string& p : spec.poses) {
-        if (p != "stand" && p != "single_support_left" && p != "single_support_right") {
+        if (std::find(kPoseNames.begin(), kPoseNames.end(), p) == kPoseNames.end()) {
           std::fprintf(stderr, "%s: unknown pose '%s'\n", kSweep, p.c_str());
           return 2;
         }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "controller/fall/fall_config.h"
@@ -63,11 +64,14 @@ struct ModelDescription {
 
 // POST /api/v1/sim (docs/api.md): pause | resume | step | set_speed (backends that can pause).
 struct SimCommand {
-  enum class Action { kPause, kResume, kStep, kSetSpeed };
+  enum class Action { kPause, kResume, kStep, kSetSpeed };  // kSimActionNames order
   Action action = Action::kPause;
   int steps = 1;       // control periods to advance; only with kStep (requires paused)
   double speed = 1.0;  // wall-clock factor; only with kSetSpeed
 };
+
+inline constexpr std::array<std::string_view, 4> kSimActionNames = {"pause", "resume", "step",
+                                                                    "set_speed"};
 
 // The pacing state of the live loop (the result of POST /api/v1/sim).
 struct SimStatus {
@@ -76,8 +80,9 @@ struct SimStatus {
   double time_s = 0.0;
 };
 
-inline constexpr const char* kPoseNames[] = {"stand", "single_support_left",
-                                             "single_support_right"};
+// The API's names (one list each, read by the parsers, the backends and the contract test).
+inline constexpr std::array<std::string_view, 3> kPoseNames = {"stand", "single_support_left",
+                                                               "single_support_right"};
 
 struct PushSpec {
   double heading_deg = 0.0;  // direction the force pushes toward (0 = from behind)

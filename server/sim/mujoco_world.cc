@@ -25,8 +25,6 @@ MujocoWorld::MujocoWorld(std::shared_ptr<const SceneModel> scene) : scene_(std::
   static std::once_flag quiet_once;
   std::call_once(quiet_once, [] { mju_user_warning = QuietWarning; });
   data_ = mj_makeData(scene_->model.get());
-  const mjModel* m = model();
-  for (int b = scene_->robot_first_body; b < m->nbody; ++b) robot_mass_kg_ += m->body_mass[b];
   objects_touched_.assign(scene_->objects.size(), false);
 }
 
@@ -130,18 +128,6 @@ void MujocoWorld::ScanContacts() {
 
 Eigen::Vector3d MujocoWorld::RobotCom() const {
   return Eigen::Map<const Eigen::Vector3d>(data_->subtree_com + 3 * scene_->torso_body);
-}
-
-Eigen::Vector3d MujocoWorld::RobotComVelocity() const {
-  // Mass-weighted linear velocity of the body CoMs (world frame).
-  const mjModel* m = model();
-  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
-  mjtNum vel[6];
-  for (int b = scene_->robot_first_body; b < m->nbody; ++b) {
-    mj_objectVelocity(m, data_, mjOBJ_BODY, b, vel, 0);  // at xipos
-    momentum += m->body_mass[b] * Eigen::Vector3d(vel[3], vel[4], vel[5]);
-  }
-  return momentum / robot_mass_kg_;
 }
 
 }  // namespace safefall

@@ -44,9 +44,8 @@ class MujocoWorld {
 
   double time_s() const { return data_->time; }
   double timestep_s() const { return scene_->model->opt.timestep; }
-  // Robot CoM (world) and its velocity, from MuJoCo (ground truth).
+  // Robot CoM (world), from MuJoCo (ground truth).
   Eigen::Vector3d RobotCom() const;
-  Eigen::Vector3d RobotComVelocity() const;
   // True once a robot body other than a foot has touched the floor since the last reset.
   bool NonFootFloorContact() const { return non_foot_floor_contact_; }
   // True once a robot body other than a foot has landed on an object (the robot fell onto it).
@@ -61,7 +60,6 @@ class MujocoWorld {
   int PeakConstraints() const { return peak_constraints_; }
 
   const SceneModel& scene() const { return *scene_; }
-  std::shared_ptr<const SceneModel> scene_ptr() const { return scene_; }
   const mjModel* model() const { return scene_->model.get(); }
   mjData* data() { return data_; }
   const mjData* data() const { return data_; }
@@ -76,7 +74,6 @@ class MujocoWorld {
   bool non_foot_floor_contact_ = false;
   bool non_foot_object_contact_ = false;
   std::vector<bool> objects_touched_;
-  double robot_mass_kg_ = 0.0;
   int peak_contacts_ = 0;
   int peak_constraints_ = 0;
 };

@@ -9,6 +9,8 @@
 #include <mutex>
 #include <sstream>
 
+#include "controller/solver/robot_model.h"
+
 namespace safefall {
 namespace {
 
@@ -54,9 +56,11 @@ std::shared_ptr<const SceneModel> Resolve(std::shared_ptr<const mjModel> model,
     scene->object_geom.push_back(Id(m, mjOBJ_GEOM, "safefall_obj" + std::to_string(i), &missing));
   }
   scene->floor_geom = Id(m, mjOBJ_GEOM, "floor", &missing);
-  scene->torso_body = Id(m, mjOBJ_BODY, "torso", &missing);
-  scene->foot_body = {Id(m, mjOBJ_BODY, "l_ankle", &missing),
-                      Id(m, mjOBJ_BODY, "r_ankle", &missing)};
+  // The robot's body names are the solver's (RobotModelConfig), stated once.
+  const RobotModelConfig names;
+  scene->torso_body = Id(m, mjOBJ_BODY, names.torso_body, &missing);
+  scene->foot_body = {Id(m, mjOBJ_BODY, names.foot_bodies[Index(Side::kLeft)], &missing),
+                      Id(m, mjOBJ_BODY, names.foot_bodies[Index(Side::kRight)], &missing)};
   for (int j = 0; j < kNumJoints; ++j) {
     const std::string name(kJointNames[j]);
     const int jid = Id(m, mjOBJ_JOINT, name, &missing);
@@ -72,9 +76,9 @@ std::shared_ptr<const SceneModel> Resolve(std::shared_ptr<const mjModel> model,
   const int gyro = Id(m, mjOBJ_SENSOR, "imu_gyro", &missing);
   scene->accel_adr = accel >= 0 ? m->sensor_adr[accel] : -1;
   scene->gyro_adr = gyro >= 0 ? m->sensor_adr[gyro] : -1;
-  scene->key_stand = Id(m, mjOBJ_KEY, "stand", &missing);
-  scene->key_single_left = Id(m, mjOBJ_KEY, "single_support_left", &missing);
-  scene->key_single_right = Id(m, mjOBJ_KEY, "single_support_right", &missing);
+  scene->key_stand = Id(m, mjOBJ_KEY, std::string(kPoseNames[0]), &missing);
+  scene->key_single_left = Id(m, mjOBJ_KEY, std::string(kPoseNames[1]), &missing);
+  scene->key_single_right = Id(m, mjOBJ_KEY, std::string(kPoseNames[2]), &missing);
   if (!missing.empty()) {
     *error = "model is missing the element named '" + missing + "'";
     return nullptr;
@@ -87,9 +91,9 @@ std::shared_ptr<const SceneModel> Resolve(std::shared_ptr<const mjModel> model,
 }  // namespace
 
 int SceneModel::KeyframeOf(const std::string& pose) const {
-  if (pose == "stand") return key_stand;
-  if (pose == "single_support_left") return key_single_left;
-  if (pose == "single_support_right") return key_single_right;
+  if (pose == kPoseNames[0]) return key_stand;
+  if (pose == kPoseNames[1]) return key_single_left;
+  if (pose == kPoseNames[2]) return key_single_right;
   return -1;
 }
 

@@ -112,6 +112,16 @@ void SimRobot::ApplyDueCommands() {
     if (a < 0) continue;
     const double q = d->qpos[scene.joint_qpos[j]];
     d->ctrl[a] = q + stiffness_[j] * (applied_target_rad_[j] - q);
+    // Profile::torque_scale: the servo reaches only that fraction of its stall torque, i.e. the
+    // position error it acts on is capped at scale · forcerange / kp (a full scale changes
+    // nothing: the actuator's own force range is the limit then).
+    const double stall_Nm =
+        std::max(-m->actuator_forcerange[2 * a], m->actuator_forcerange[2 * a + 1]);
+    const double kp = m->actuator_gainprm[a * mjNGAIN];
+    if (profile_.torque_scale < 1.0 && stall_Nm > 0.0 && kp > 0.0) {
+      const double max_error_rad = profile_.torque_scale * stall_Nm / kp;
+      d->ctrl[a] = q + std::clamp(d->ctrl[a] - q, -max_error_rad, max_error_rad);
+    }
     if (m->actuator_ctrllimited[a]) {
       d->ctrl[a] =
           std::clamp(d->ctrl[a], m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);

@@ -1,7 +1,8 @@
 // SimRobot: the MuJoCo backend of RobotInterface. Turns the world's state into the sensors a NAO
 // has (joint encoders, IMU, 8 FSRs) with the profile's noise, and turns JointCommands into
 // position-actuator targets with the NAO's joint speed limits, joint ranges and the profile's
-// command latency. Stiffness s scales the servo's error (and so its torque): ctrl = q + s·(q* − q).
+// command latency. Stiffness s scales the servo's error (and so its torque): ctrl = q + s·(q* − q);
+// the profile's torque_scale caps the torque at that fraction of the stall torque.
 //
 // Reads: MujocoWorld data. Writes: MujocoWorld ctrl. Params: Profile, seed (noise).
 #pragma once

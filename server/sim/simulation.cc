@@ -2,39 +2,58 @@
 
 #include <cmath>
 
+#include "controller/estimation/make_estimator.h"
 #include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
+#include "server/backend/control_loop.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/sim_robot.h"
-#include "server/sim/trial_recorder.h"
 
 namespace safefall {
 
-struct Simulation::Impl {
+// The trial's measurements are the world's exact state (the simulator knows it).
+struct Simulation::Impl final : TrialWitness {
   SimulationOptions options;
   std::shared_ptr<const SceneModel> scene;
   std::unique_ptr<MujocoWorld> world;
   std::unique_ptr<SimRobot> robot;
   std::unique_ptr<FallController> controller;
-  std::string pose = "stand";
+  std::string pose{kPoseNames[0]};
   std::uint64_t seed = 0;
   JointVector q_hold_rad{};
   int steps_per_control = 1;
   int next_push_id = 1;
   double trial_max_time_s = TrialRecorderConfig{}.max_time_s;
-  TrialRecorder recorder;
   PushSpec last_push;
   std::function<void(const TrialEvent&)> sink;
-  SensorFrame sensors;
-  GroundTruth truth;
-  JointCommand command;
-  FallPhase last_phase = FallPhase::kBalancing;
+  std::unique_ptr<ControlLoop> loop;  // over robot and controller; rebuilt with the robot
+
+  double time_s() const override { return world->time_s(); }
+  Eigen::Vector3d p_W_com() const override { return world->RobotCom(); }
+  bool NonFootBodyDown() const override {
+    return world->NonFootFloorContact() || world->NonFootObjectContact();
+  }
+  void BodyPoses(std::vector<BodyPose>& out) const override {
+    const mjModel* m = world->model();
+    const mjData* d = world->data();
+    for (int b = scene->robot_first_body; b < m->nbody; ++b) {
+      const char* name = mj_id2name(m, mjOBJ_BODY, b);
+      out.push_back(
+          {name ? name : "", Eigen::Vector3d(d->xpos + 3 * b), Eigen::Vector4d(d->xquat + 4 * b)});
+    }
+  }
+  std::vector<std::string> ObjectsHit() const override {
+    std::vector<std::string> hit;
+    const auto& touched = world->ObjectsTouched();
+    for (std::size_t i = 0; i < touched.size(); ++i) {
+      if (touched[i]) hit.push_back(scene->objects[i].name);
+    }
+    return hit;
+  }
 
   void Emit(const std::string& event, const std::string& detail = {}) {
-    recorder.AddEvent(world->time_s(), event, detail);
-    if (sink) sink(TrialEvent{world->time_s(), event, detail});
+    loop->Emit(world->time_s(), event, detail);
   }
-  const GroundTruth* Truth() { return robot->ReadGroundTruth(truth) ? &truth : nullptr; }
   void ResetWorld() {
     world->ResetToKeyframe(scene->KeyframeOf(pose));
     const mjData* d = world->data();
@@ -44,10 +63,7 @@ struct Simulation::Impl {
     }
     q_hold_rad[kRHipYawPitch] = q_hold_rad[kLHipYawPitch];
     robot->Reset(seed, q_hold_rad);
-    (void)robot->ReadSensors(sensors);  // the simulated robot is always there
-    controller->Reset(sensors, Truth(), q_hold_rad);
-    last_phase = FallPhase::kBalancing;
-    recorder = TrialRecorder{};
+    loop->Reset(q_hold_rad);
   }
   void SyncObjectsToController() {
     std::vector<AvoidObject> avoid;
@@ -62,6 +78,14 @@ struct Simulation::Impl {
     world = std::make_unique<MujocoWorld>(scene);
     options.profile = profile;
     robot = std::make_unique<SimRobot>(*world, profile, seed);
+    controller->SetEstimator(MakeEstimator(EstimatorFor(profile), controller->model()));
+    loop = std::make_unique<ControlLoop>(*robot, *controller);
+    loop->SetEventSink([this](const TrialEvent& e) {
+      if (sink) sink(e);
+    });
+    loop->SetReleasePush([this] {
+      if (world->push().active) world->EndPush();
+    });
     steps_per_control =
         std::max(1, static_cast<int>(std::lround(profile.control_period_s / world->timestep_s())));
     SyncObjectsToController();
@@ -86,8 +110,9 @@ Simulation::~Simulation() = default;
 
 bool Simulation::Reset(const std::string& pose, std::uint64_t seed, ApiError* error) {
   if (impl_->scene->KeyframeOf(pose) < 0) {
-    *error = {"bad_request", "pose must be one of stand, single_support_left, single_support_right",
-              "pose"};
+    std::string names;
+    for (std::string_view n : kPoseNames) names += (names.empty() ? "" : ", ") + std::string(n);
+    *error = {"bad_request", "pose must be one of " + names, "pose"};
     return false;
   }
   impl_->pose = pose;
@@ -155,40 +180,23 @@ int Simulation::Push(const PushSpec& push, ApiError* error) {
   request.seed = s.seed;
   TrialRecorderConfig rc;
   rc.max_time_s = s.trial_max_time_s;
-  s.recorder.Start(*s.world, request, rc);  // records "push_started" in the trial
-  if (s.sink) s.sink(TrialEvent{s.world->time_s(), "push_started", {}});
+  s.loop->StartTrial(s, request, rc);  // records and emits "push_started"
   return s.next_push_id++;
 }
 
 bool Simulation::StepControl() {
   Impl& s = *impl_;
-  (void)s.robot->ReadSensors(s.sensors);  // the simulated robot is always there
-  s.controller->Update(s.sensors, s.Truth(), s.command);
-  s.robot->WriteCommand(s.command);
-  const FallStatus& status = s.controller->status();
-  if (status.phase != s.last_phase) {
-    if (status.phase == FallPhase::kFalling) {
-      s.Emit("fall_detected");
-      if (s.world->push().active && s.last_push.release_on_trigger) s.world->EndPush();
-    }
-    if (status.phase == FallPhase::kActing) {
-      s.Emit("action_started", std::string(SupportActionName(status.action_used)));
-    }
-    if (status.phase == FallPhase::kFallen && s.sink) {
-      s.sink(TrialEvent{s.world->time_s(), "fallen", {}});  // the trial records its own fall end
-    }
-    s.last_phase = status.phase;
-  }
+  (void)s.loop->Control();  // the simulated robot is always read
   for (int i = 0; i < s.steps_per_control; ++i) {
     s.robot->ApplyDueCommands();
     if (!s.world->Step()) {
-      s.recorder.MarkDiverged(s.world->time_s());
+      s.loop->MarkDiverged(s.world->time_s());
       if (s.sink) s.sink(TrialEvent{s.world->time_s(), "sim_diverged", s.pose});
       s.ResetWorld();
       return false;
     }
   }
-  s.recorder.Tick(*s.world, s.controller->state(), status, s.world->push().active);
+  s.loop->Record(s, s.world->push().active);
   return true;
 }
 
@@ -209,10 +217,10 @@ const FallControllerConfig& Simulation::controller_config() const {
 const std::vector<ObjectSpec>& Simulation::objects() const { return impl_->scene->objects; }
 const Profile& Simulation::profile() const { return impl_->options.profile; }
 const std::string& Simulation::pose() const { return impl_->pose; }
-bool Simulation::TrialFinished() const { return impl_->recorder.finished(); }
+bool Simulation::TrialFinished() const { return impl_->loop->TrialFinished(); }
 
 std::optional<TrialResult> Simulation::TakeFinishedTrial() {
-  auto r = impl_->recorder.Take();
+  auto r = impl_->loop->TakeFinishedTrial();
   if (r) r->source = "live";
   return r;
 }
@@ -244,7 +252,7 @@ void Simulation::FillSnapshot(Snapshot& out) const {
   out.support_polygon_W.assign(state.support_polygon_W.begin(),
                                state.support_polygon_W.begin() + state.support_polygon_size);
   out.lean_deg = state.lean_rad * kDegPerRad;
-  for (int f = 0; f < kNumFsrs; ++f) out.fsr_N[f] = s.sensors.fsr_N[f];
+  for (int f = 0; f < kNumFsrs; ++f) out.fsr_N[f] = s.loop->sensors().fsr_N[f];
   out.controller_config = s.options.controller;
   out.controller_status = s.controller->status();
   out.objects = s.scene->objects;

@@ -1,9 +1,10 @@
-// The OracleEstimator's no-ground-truth fallback (IMU attitude + anchor foot, Eq. 10–13) against
+// The ImuFsrEstimator (IMU attitude + anchor foot, Eq. 10–13, the nao_hardware estimator) against
 // the oracle on the real model, 30 Hz hardware profile without sensor noise: a steady push from
 // behind topples the robot; until 40° of lean the estimated CoM stays within 2 cm of the truth
 // (after removing the constant start offset: the fallback cannot know where it stands).
 #include <gtest/gtest.h>
 
+#include "controller/estimation/imu_fsr_estimator.h"
 #include "controller/estimation/oracle_estimator.h"
 #include "server/common/build_paths.h"
 #include "server/sim/mujoco_world.h"
@@ -25,7 +26,8 @@ TEST(EstimatorFallback, TracksTheCoMThroughAForwardFallAt30Hz) {
   SimRobot robot(world, hw, 1), truth_reader(world, with_truth, 1);
   auto load = RobotModel::Load(std::string(DefaultModelDir()) + "/nao.xml");
   ASSERT_TRUE(load) << load.error;
-  OracleEstimator fallback(load.model), oracle(load.model);
+  ImuFsrEstimator fallback(load.model);
+  OracleEstimator oracle(load.model);
   const mjData* d = world.data();
   JointCommand hold;
   for (int j = 0; j < kNumJoints; ++j) hold.q_target_rad[j] = d->qpos[scene->joint_qpos[j]];

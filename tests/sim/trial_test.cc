@@ -96,6 +96,25 @@ TEST(Trial, ShortTimeBoundEndsTheTrialAsNotFallen) {
   EXPECT_NEAR(*r.fall_end_time_s, 0.2, 0.002);
 }
 
+// Defect 3 (issue 12): Profile::torque_scale acts. With a tenth of the stall torque the servos
+// cannot hold the legs against a push the full-torque robot survives or falls from differently;
+// before the fix both trials were identical.
+TEST(Trial, TorqueScaleLimitsTheServos) {
+  TrialRequest full = PushFrom(0.0);
+  TrialRequest weak = full;
+  weak.profile.torque_scale = 0.1;
+  TrialResult a, b;
+  ApiError error;
+  ASSERT_TRUE(RunTrial(full, DefaultModelDir(), &a, &error)) << error.message;
+  ASSERT_TRUE(RunTrial(weak, DefaultModelDir(), &b, &error)) << error.message;
+  ASSERT_FALSE(a.com_track.empty());
+  ASSERT_FALSE(b.com_track.empty());
+  const std::size_t n = std::min(a.com_track.size(), b.com_track.size()) - 1;
+  EXPECT_GT((a.com_track[n].p_W_com - b.com_track[n].p_W_com).norm(), 0.005)
+      << "the same CoM track at 10 % and 100 % torque";
+  EXPECT_TRUE(b.fell);  // a tenth of the torque cannot hold the robot up
+}
+
 TEST(Trial, UnknownPoseIsRejected) {
   TrialRequest req = PushFrom(0.0);
   req.pose = "handstand";

@@ -58,6 +58,41 @@ TEST(FallController, LeanBeyondTheThresholdTriggersAndPredicts) {
   EXPECT_TRUE(c->status().trigger_time_s);
 }
 
+// Defect 1 (issue 12): re-sending the configuration while a foot is lifting must not disturb
+// the lift (the viewer re-sends it on every panel change). Two controllers see the same tilting
+// inputs; one gets its (unchanged) config again every tick: both command the same, and the
+// knee of the lifted leg really moves.
+TEST(FallController, ReconfiguringDuringALiftNeverDisturbsIt) {
+  FallControllerConfig config;
+  config.support_action = SupportAction::kLiftRight;
+  SensorFrame s, s2;
+  GroundTruth t, t2;
+  auto a = testing::StandingController(s, t, config);
+  auto b = testing::StandingController(s2, t2, config);
+  ASSERT_TRUE(a && b);
+  JointCommand ca, cb;
+  double knee_at_trigger = 0.0;
+  bool acting = false;
+  for (int i = 1; i < 700; ++i) {
+    const double lean = std::min(0.45, 0.45 * (i / 400.0) * (i / 400.0));
+    s.time_s = 0.001 * i;
+    t.R_W_torso = Eigen::Quaterniond(Eigen::AngleAxisd(lean, Eigen::Vector3d::UnitY()));
+    t.omega_W_torso = Eigen::Vector3d(0, 0.9 * std::min(i, 400) / 400.0 / 0.4, 0);
+    for (int f = 0; f < kNumFsrs; ++f) s.fsr_N[f] = (f % 4) < 2 ? 13.0 : 0.0;
+    a->Update(s, &t, ca);
+    b->SetConfig(config);  // the same config, again
+    b->Update(s, &t, cb);
+    ASSERT_EQ(ca.q_target_rad, cb.q_target_rad) << "tick " << i;
+    if (!acting && a->status().phase == FallPhase::kActing) {
+      acting = true;
+      knee_at_trigger = ca.q_target_rad[kRKneePitch];
+    }
+  }
+  ASSERT_TRUE(acting);
+  EXPECT_GT(std::abs(ca.q_target_rad[kRKneePitch] - knee_at_trigger), 0.05)
+      << "the lifted leg's knee did not move";
+}
+
 TEST(SupportPlanner, ClearanceIsZeroTowardAnObjectAndGrowsAway) {
   auto model = RobotModel::Load(kNao);
   ASSERT_TRUE(model);

@@ -1,10 +1,10 @@
-#include "server/sim/trial_recorder.h"
+#include "server/backend/trial_recorder.h"
 
 #include "controller/heading.h"
 
 namespace safefall {
 
-void TrialRecorder::Start(const MujocoWorld& world, const TrialRequest& request,
+void TrialRecorder::Start(const TrialWitness& witness, const TrialRequest& request,
                           const TrialRecorderConfig& config) {
   config_ = config;
   result_ = TrialResult{};
@@ -14,11 +14,11 @@ void TrialRecorder::Start(const MujocoWorld& world, const TrialRequest& request,
   finished_ = false;
   taken_ = false;
   predicted_time_to_fall_s_.reset();
-  start_s_ = world.time_s();
+  start_s_ = witness.time_s();
   next_sample_s_ = start_s_;
   next_frame_s_ = start_s_;
   push_end_s_ = start_s_ + request.push.duration_s;
-  p_W_com_start_ = world.RobotCom();
+  p_W_com_start_ = witness.p_W_com();
   AddEvent(start_s_, "push_started");
 }
 
@@ -27,10 +27,10 @@ void TrialRecorder::AddEvent(double t_s, const std::string& event, const std::st
   result_.events.push_back({t_s - start_s_, event, detail});
 }
 
-void TrialRecorder::Sample(const MujocoWorld& world, const RobotState& state) {
+void TrialRecorder::Sample(const TrialWitness& witness, const RobotState& state) {
   TrackSample s;
-  s.t_s = world.time_s() - start_s_;
-  s.p_W_com = world.RobotCom();
+  s.t_s = witness.time_s() - start_s_;
+  s.p_W_com = witness.p_W_com();
   if (state.has_cop) s.p_W_cop = state.p_W_cop;
   s.p_W_capture_point = state.p_W_capture_point;
   s.support_polygon_W.assign(state.support_polygon_W.begin(),
@@ -39,29 +39,23 @@ void TrialRecorder::Sample(const MujocoWorld& world, const RobotState& state) {
   result_.com_track.push_back(std::move(s));
 }
 
-void TrialRecorder::SampleFrame(const MujocoWorld& world) {
-  const mjModel* m = world.model();
-  const mjData* d = world.data();
+void TrialRecorder::SampleFrame(const TrialWitness& witness) {
   TrialFrame frame;
-  frame.t_s = world.time_s() - start_s_;
-  for (int b = world.scene().robot_first_body; b < m->nbody; ++b) {
-    const char* name = mj_id2name(m, mjOBJ_BODY, b);
-    frame.bodies.push_back(
-        {name ? name : "", Eigen::Vector3d(d->xpos + 3 * b), Eigen::Vector4d(d->xquat + 4 * b)});
-  }
+  frame.t_s = witness.time_s() - start_s_;
+  witness.BodyPoses(frame.bodies);
   result_.frames.push_back(std::move(frame));
 }
 
-void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
+void TrialRecorder::Tick(const TrialWitness& witness, const RobotState& state,
                          const FallStatus& status, bool push_active) {
   if (!active_) return;
-  const double t = world.time_s();
+  const double t = witness.time_s();
   if (t + 1e-9 >= next_sample_s_) {
-    Sample(world, state);
+    Sample(witness, state);
     next_sample_s_ += config_.sample_period_s;
   }
   if (t + 1e-9 >= next_frame_s_) {
-    SampleFrame(world);
+    SampleFrame(witness);
     next_frame_s_ += config_.frame_period_s;
   }
   if (status.trigger_time_s && !result_.trigger_time_s) {
@@ -69,23 +63,23 @@ void TrialRecorder::Tick(const MujocoWorld& world, const RobotState& state,
     predicted_time_to_fall_s_ = status.time_to_fall_s;
   }
   if (push_active) push_end_s_ = t;
-  const double com_z = world.RobotCom().z();
-  const bool fallen = com_z < config_.fallen_com_height_fraction * p_W_com_start_.z() ||
-                      world.NonFootFloorContact() || world.NonFootObjectContact();
+  const double com_z = witness.p_W_com().z();
+  const bool fallen =
+      com_z < config_.fallen_com_height_fraction * p_W_com_start_.z() || witness.NonFootBodyDown();
   if (fallen) {
-    Finish(world, status, true);
+    Finish(witness, status, true);
   } else if (t - push_end_s_ > config_.survive_after_push_s || t - start_s_ >= config_.max_time_s) {
-    Finish(world, status, false);
+    Finish(witness, status, false);
   }
 }
 
-void TrialRecorder::Finish(const MujocoWorld& world, const FallStatus& status, bool fell) {
-  const double t = world.time_s();
-  Sample(world, RobotState{});  // final CoM sample (support quantities are meaningless now)
-  SampleFrame(world);
+void TrialRecorder::Finish(const TrialWitness& witness, const FallStatus& status, bool fell) {
+  const double t = witness.time_s();
+  Sample(witness, RobotState{});  // final CoM sample (support quantities are meaningless now)
+  SampleFrame(witness);
   result_.fell = fell;
   result_.fall_end_time_s = t - start_s_;
-  const Eigen::Vector3d d = world.RobotCom() - p_W_com_start_;
+  const Eigen::Vector3d d = witness.p_W_com() - p_W_com_start_;
   if (fell) {
     result_.fall_heading_deg = HeadingDegFromVector(d.head<2>());
     const double from_s = result_.trigger_time_s ? *result_.trigger_time_s : 0.0;
@@ -98,10 +92,7 @@ void TrialRecorder::Finish(const MujocoWorld& world, const FallStatus& status, b
   result_.predicted_time_to_fall_s = predicted_time_to_fall_s_;
   result_.default_heading_deg = status.default_heading_deg;
   result_.support_action_used = std::string(SupportActionName(status.action_used));
-  const auto& touched = world.ObjectsTouched();
-  for (std::size_t i = 0; i < touched.size(); ++i) {
-    if (touched[i]) result_.objects_hit.push_back(world.scene().objects[i].name);
-  }
+  result_.objects_hit = witness.ObjectsHit();
   active_ = false;
   finished_ = true;
 }

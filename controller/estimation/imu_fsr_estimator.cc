@@ -1,0 +1,119 @@
+#include "controller/estimation/imu_fsr_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/solver/kinematics.h"
+
+namespace safefall {
+namespace {
+
+double FilterGain(double dt_s, double tau_s) { return dt_s <= 0.0 ? 1.0 : dt_s / (dt_s + tau_s); }
+
+}  // namespace
+
+ImuFsrEstimator::ImuFsrEstimator(std::shared_ptr<const RobotModel> model,
+                                 const ImuFsrEstimatorConfig& config)
+    : config_(config), writer_(std::move(model), config.balance) {}
+
+void ImuFsrEstimator::Reset(const SensorFrame& sensors, const GroundTruth* truth, RobotState& out) {
+  first_ = true;
+  anchor_side_ = -1;
+  anchor_feature_ = -1;
+  qdot_filtered_ = {};
+  v_W_torso_filtered_.setZero();
+  writer_.Reset();
+  Update(sensors, truth, out);
+}
+
+// Eq. 10–13: P_b^0 = R_c^0 P_b^c + P_c^0 with the contact point C of the anchor foot.
+void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*truth*/,
+                             RobotState& out) {
+  BalanceInput in;
+  in.q_rad = sensors.q_rad;
+  in.has_fsr = true;
+  in.fsr_N = sensors.fsr_N;
+  SolverData& data = writer_.data();
+  const RobotModel& model = writer_.model();
+  const double yaw = sensors.has_yaw ? sensors.yaw_rad : 0.0;
+  const Eigen::Matrix3d R_W_T = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(sensors.pitch_rad, Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(sensors.roll_rad, Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+  UpdateKinematics(model, data, sensors.q_rad, KinematicsDetail::kFramesAndCom);
+  // Anchor foot: the one with more FSR force, with hysteresis (a switch needs
+  // anchor_switch_ratio × the current foot's force) so equal loading does not flip it each tick.
+  double force[2] = {0.0, 0.0};
+  for (int f = 0; f < kNumFsrs; ++f) force[f < kRFsrFL ? 0 : 1] += sensors.fsr_N[f];
+  int side = force[1] > force[0] ? 1 : 0;
+  if (anchor_side_ >= 0) {
+    const int other = 1 - anchor_side_;
+    side = force[other] > config_.anchor_switch_ratio * force[anchor_side_] ? other : anchor_side_;
+  }
+  // Sole corners in the attitude frame (torso at the origin, world-oriented).
+  auto corners = [&](int foot) {
+    const Side s = foot == 0 ? Side::kLeft : Side::kRight;
+    const Eigen::Isometry3d& X_T_A = FootPose_T(data, s);
+    std::array<Eigen::Vector3d, 4> c;
+    for (int i = 0; i < 4; ++i) c[i] = R_W_T * (X_T_A * model.Sole(s).corners_A[i]);
+    return c;
+  };
+  // Contact feature: 0–3 the lowest corner, 4 + i the lowest edge (i, i + 1), 8 flat (centre).
+  auto lowest_feature = [&](const std::array<Eigen::Vector3d, 4>& c) {
+    int lo = 0;
+    for (int i = 1; i < 4; ++i)
+      if (c[i].z() < c[lo].z()) lo = i;
+    double zmax = c[0].z();
+    for (int i = 1; i < 4; ++i) zmax = std::max(zmax, c[i].z());
+    if (zmax - c[lo].z() < config_.flat_tolerance_m) return 8;
+    const int next = (lo + 1) % 4, prev = (lo + 3) % 4;
+    const int other = c[next].z() < c[prev].z() ? next : prev;
+    if (c[other].z() - c[lo].z() < config_.edge_tolerance_m) return 4 + (other == next ? lo : prev);
+    return lo;
+  };
+  auto point_of = [](const std::array<Eigen::Vector3d, 4>& c, int feature) -> Eigen::Vector3d {
+    if (feature == 8) return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+    if (feature >= 4) return 0.5 * (c[feature - 4] + c[(feature - 3) % 4]);
+    return c[feature];
+  };
+  const std::array<Eigen::Vector3d, 4> c_new = corners(side);
+  const int feature = lowest_feature(c_new);
+  const Eigen::Vector3d p_C = point_of(c_new, feature);
+  if (anchor_side_ < 0) {
+    // First tick: torso above the world origin (x, y unknown without ground truth).
+    p_W_anchor_ = p_C.head<2>();
+  } else if (side != anchor_side_ || feature != anchor_feature_) {
+    // Re-anchor: the old contact point (still on the floor this tick) places the torso, which
+    // places the new contact point in the world.
+    const Eigen::Vector3d p_C_old = point_of(corners(anchor_side_), anchor_feature_);
+    const Eigen::Vector2d p_W_T_now = p_W_anchor_ - p_C_old.head<2>();
+    p_W_anchor_ = p_C.head<2>() + p_W_T_now;
+  }
+  const Eigen::Vector3d p_W_T(p_W_anchor_.x() - p_C.x(), p_W_anchor_.y() - p_C.y(), -p_C.z());
+  anchor_side_ = side;
+  anchor_feature_ = feature;
+
+  const double dt = first_ ? 0.0 : sensors.time_s - last_time_s_;
+  const double k = FilterGain(dt, config_.velocity_filter_tau_s);
+  if (dt > 0.0) {
+    v_W_torso_filtered_ += k * ((p_W_T - last_p_W_torso_) / dt - v_W_torso_filtered_);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double rate =
+          sensors.has_qdot ? sensors.qdot_rad_s[j] : (sensors.q_rad[j] - last_q_rad_[j]) / dt;
+      qdot_filtered_[j] += k * (rate - qdot_filtered_[j]);
+    }
+  }
+  last_q_rad_ = sensors.q_rad;
+  last_p_W_torso_ = p_W_T;
+  in.base.p_W_torso = p_W_T;
+  in.base.R_W_torso = R_W_T;
+  in.has_velocity = true;
+  in.v_W_torso = v_W_torso_filtered_;
+  in.omega_W_torso = R_W_T * sensors.gyro_T_rad_s;
+  in.qdot_rad_s = sensors.has_qdot ? sensors.qdot_rad_s : qdot_filtered_;
+  writer_.Write(sensors, in, false, out);
+  first_ = false;
+  last_time_s_ = sensors.time_s;
+}
+
+}  // namespace safefall

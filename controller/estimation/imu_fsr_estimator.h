@@ -1,0 +1,49 @@
+// ImuFsrEstimator: RobotState from the sensors a NAO has (paper §IV-B, Eq. 10–13): torso attitude
+// from the IMU (roll, pitch, and yaw if the extra IMU gives it, else 0), position from the anchor
+// foot — the FSR-loaded foot's lowest sole point (vertex, or edge midpoint, or sole centre) is the
+// contact point C, assumed fixed on the floor (no slip) until the contact feature changes, when it
+// is re-anchored where it is estimated to be. Velocities by first-order low-pass filtered finite
+// differences (joint velocities measured where the backend has them). The estimator of the
+// `nao_hardware` profile and the only one a real robot can run.
+//
+// Reads:   SensorFrame (never GroundTruth). Writes: RobotState. Params: ImuFsrEstimatorConfig.
+#pragma once
+
+#include <memory>
+
+#include "controller/estimation/estimator.h"
+#include "controller/estimation/robot_state_writer.h"
+
+namespace safefall {
+
+struct ImuFsrEstimatorConfig {
+  BalanceConfig balance;
+  double flat_tolerance_m = 0.003;      // sole corners within this height: foot flat (C = centre)
+  double edge_tolerance_m = 0.003;      // two lowest corners within this: edge contact
+  double velocity_filter_tau_s = 0.02;  // low-pass time constant of finite-difference rates
+  double anchor_switch_ratio = 1.5;     // the other foot must carry this × more to become anchor
+};
+
+class ImuFsrEstimator final : public Estimator {
+ public:
+  ImuFsrEstimator(std::shared_ptr<const RobotModel> model,
+                  const ImuFsrEstimatorConfig& config = {});
+  // `truth` is ignored: this estimator uses only what a real robot measures.
+  void Reset(const SensorFrame& sensors, const GroundTruth* truth, RobotState& out) override;
+  void Update(const SensorFrame& sensors, const GroundTruth* truth, RobotState& out) override;
+
+ private:
+  ImuFsrEstimatorConfig config_;
+  RobotStateWriter writer_;
+  bool first_ = true;
+  double last_time_s_ = 0.0;
+  JointVector last_q_rad_{};
+  JointVector qdot_filtered_{};
+  Eigen::Vector3d last_p_W_torso_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W_torso_filtered_ = Eigen::Vector3d::Zero();
+  int anchor_side_ = -1;     // Side index of the anchor foot
+  int anchor_feature_ = -1;  // 0..3 vertex, 4..7 edge (i, i+1), 8 flat centre
+  Eigen::Vector2d p_W_anchor_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace safefall

@@ -1,0 +1,67 @@
+#include "server/backend/control_loop.h"
+
+namespace safefall {
+
+ControlLoop::ControlLoop(RobotInterface& robot, FallController& controller)
+    : robot_(robot), controller_(controller) {}
+
+void ControlLoop::Reset(const JointVector& q_hold_rad) {
+  link_lost_ = robot_.ReadSensors(sensors_) == SensorRead::kLinkLost;
+  controller_.Reset(sensors_, robot_.ReadGroundTruth(truth_) ? &truth_ : nullptr, q_hold_rad);
+  last_phase_ = FallPhase::kBalancing;
+  recorder_ = TrialRecorder{};
+}
+
+bool ControlLoop::Control() {
+  if (robot_.ReadSensors(sensors_) == SensorRead::kLinkLost) {
+    if (!link_lost_) Emit(sensors_.time_s, "link_lost");
+    link_lost_ = true;
+    return false;
+  }
+  const GroundTruth* truth = robot_.ReadGroundTruth(truth_) ? &truth_ : nullptr;
+  if (link_lost_) {  // back: start over from the pose the robot is in now
+    link_lost_ = false;
+    Emit(sensors_.time_s, "link_restored");
+    controller_.Reset(sensors_, truth, sensors_.q_rad);
+    last_phase_ = FallPhase::kBalancing;
+  }
+  controller_.Update(sensors_, truth, command_);
+  robot_.WriteCommand(command_);
+  const FallPhase phase = controller_.status().phase;
+  if (phase != last_phase_) OnPhaseChange(phase);
+  return true;
+}
+
+// The one emitter of the phase events.
+void ControlLoop::OnPhaseChange(FallPhase phase) {
+  const double t_s = sensors_.time_s;
+  if (phase == FallPhase::kFalling) {
+    Emit(t_s, "fall_detected");
+    if (release_on_trigger_ && release_push_) release_push_();
+  }
+  if (phase == FallPhase::kActing) {
+    Emit(t_s, "action_started", std::string(SupportActionName(controller_.status().action_used)));
+  }
+  if (phase == FallPhase::kFallen && sink_) {
+    sink_(TrialEvent{t_s, "fallen", {}});  // the trial records its own fall end
+  }
+  last_phase_ = phase;
+}
+
+void ControlLoop::Record(const TrialWitness& witness, bool push_active) {
+  recorder_.Tick(witness, controller_.state(), controller_.status(), push_active);
+}
+
+void ControlLoop::Emit(double t_s, const std::string& event, const std::string& detail) {
+  recorder_.AddEvent(t_s, event, detail);
+  if (sink_) sink_(TrialEvent{t_s, event, detail});
+}
+
+void ControlLoop::StartTrial(const TrialWitness& witness, const TrialRequest& request,
+                             const TrialRecorderConfig& config) {
+  release_on_trigger_ = request.push.release_on_trigger;
+  recorder_.Start(witness, request, config);  // records "push_started" in the trial
+  if (sink_) sink_(TrialEvent{witness.time_s(), "push_started", {}});
+}
+
+}  // namespace safefall
