@@ -138,6 +138,15 @@ TEST(Cli, ShardedSweepMergesToTheFullSweep) {
   EXPECT_EQ(Exec("sweep-merge " + dir + "/s0.jsonl --out " + dir + "/partial.jsonl").status, 1);
 }
 
+// The backend registry (server/app/backend_registry.cc): an unknown backend is a usage error
+// naming the backends there are, before anything starts.
+TEST(Cli, ServeNamesTheBackendsItHas) {
+  const ExecResult r = Exec("serve --backend warp_drive --port 0");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--backend must be one of: sim"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warp_drive"), std::string::npos) << r.out;
+}
+
 TEST(Cli, SweepRejectsBadFlags) {
   EXPECT_EQ(Exec("sweep --strategies fly").status, 2);
   EXPECT_EQ(Exec("sweep --shard 3/2").status, 2);
