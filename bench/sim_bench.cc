@@ -237,14 +237,16 @@ SAFEFALL_TRIAL_BENCH(step_right_is, "step_right+is");
 SAFEFALL_TRIAL_BENCH(auto, "auto");
 
 // One controller tick on a standing robot (balancing: estimate + detect).
-// `with_truth`: the oracle estimator (ground-truth torso pose, the simulation's default) or the
-// hardware path (IMU attitude + anchor foot, Eq. 10–13).
+// `with_truth`: the OracleEstimator (ground-truth torso pose, the simulation's default) or the
+// ImuFsrEstimator (IMU attitude + anchor foot, Eq. 10–13, the nao_hardware profile's).
 void ControllerTick(benchmark::State& state, bool with_truth) {
   MujocoWorld world(Scene());
   world.ResetToKeyframe(world.scene().KeyframeOf("stand"));
   SimRobot robot(world, Profile::Ideal(), 1);
   std::string error;
-  auto controller = FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error);
+  auto controller =
+      FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error,
+                             with_truth ? EstimatorKind::kOracle : EstimatorKind::kImuFsr);
   if (!controller) std::abort();
   SensorFrame sensors;
   GroundTruth truth;
