@@ -58,7 +58,9 @@ TEST(FallControllerNoAllocation, StandingTicksDoNotAllocate) {
   }
   EXPECT_EQ(c->status().phase, FallPhase::kBalancing);
   EXPECT_EQ(allocations, 0) << "over " << kTicks << " standing ticks";
-  // Without ground truth (IMU + anchor-foot fallback) as well.
+  // The IMU + FSR estimator (no ground truth, the nao_hardware profile's) as well.
+  c->SetEstimator(MakeEstimator(EstimatorKind::kImuFsr, c->model()));
+  c->Reset(s, nullptr, s.q_rad);
   long fallback = 0;
   {
     CountingScope scope;
