@@ -272,6 +272,14 @@ class TrialEvent(Record):
 
 
 @dataclasses.dataclass
+class TrialFrame(Record):
+    """The robot's body poses at one instant of a trial (≈ 30 Hz, com_track's clock), for replay."""
+
+    t: Optional[float] = None
+    bodies: Optional[List[BodyPose]] = None
+
+
+@dataclasses.dataclass
 class TrialResult(Record):
     """A finished trial (POST /trials, GET /trials[/id]). `com_track` rows are
     [t_s, x_m, y_m, z_m] every 10 ms; summaries (GET /trials without full) have no tracks."""
@@ -294,6 +302,7 @@ class TrialResult(Record):
     track: Optional[List[TrackPoint]] = None
     events: Optional[List[TrialEvent]] = None
     request: Optional[TrialRequest] = None
+    frames: Optional[List[TrialFrame]] = None
 
 
 @dataclasses.dataclass

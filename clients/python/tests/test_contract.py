@@ -112,7 +112,7 @@ def test_capabilities_agree_once_they_land(spec):
     health = landed["paths"]["/api/v1/health"]["get"]["responses"]["200"]["content"][
         "application/json"]["schema"]["properties"]
     health["capabilities"] = ref
-    health["backend"].pop("enum")  # robot kinds: any string
+    health["backend"].pop("enum", None)  # robot kinds: any string (already so once landed)
     landed["paths"]["/api/v1/model"]["get"]["responses"]["200"]["content"][
         "application/json"]["schema"] = {"type": "object", "properties": {
             "bodies": {"type": "array", "items": {"type": "object"}},
