@@ -178,7 +178,9 @@ TEST(Simulation, LivePushYieldsATrialResult) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->source, "live");
   EXPECT_TRUE(r->fell);
-  EXPECT_NE(std::find(events.begin(), events.end(), "trial_done"), events.end());
+  // One emitter per event: "trial_done" is the session's (when it stores the trial), not the
+  // simulation's.
+  EXPECT_EQ(std::find(events.begin(), events.end(), "trial_done"), events.end());
   EXPECT_EQ(std::count(events.begin(), events.end(), "push_started"), 1);
   EXPECT_EQ(std::count_if(r->events.begin(), r->events.end(),
                           [](const TrialEvent& e) { return e.event == "push_started"; }),
