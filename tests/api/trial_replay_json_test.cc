@@ -34,7 +34,7 @@ TEST(TrialReplayJson, ModelGeomsAreNamed) {
   std::string message;
   auto sim = Simulation::Create(options, &message);
   ASSERT_TRUE(sim) << message;
-  const nlohmann::json model = ToJson(sim->DescribeModel(), sim->objects());
+  const nlohmann::json model = ToJson(sim->DescribeModel(), sim->objects(), BackendCapabilities{});
   bool floor = false, sole = false, vase = false;
   for (const auto& g : model["geoms"]) {
     floor |= g["name"] == "floor";
