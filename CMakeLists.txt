@@ -67,6 +67,9 @@ safefall_library(safefall_sim DIRS server/sim
   LIBS safefall_controller safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
 safefall_library(safefall_session DIRS server/session
   LIBS safefall_sim)
+# The real-robot backend: link protocol, NaoRobot, the fake NAO (server/nao).
+safefall_library(safefall_nao DIRS server/nao
+  LIBS safefall_session)
 safefall_library(safefall_api DIRS server/api
   LIBS safefall_session Boost::boost)
 # The OpenAPI document (GET /api/v1/openapi.json) is kept once, as JSON; the build embeds it.
@@ -83,7 +86,7 @@ list(REMOVE_ITEM app_srcs "${CMAKE_SOURCE_DIR}/server/app/main.cc")
 add_library(safefall_app STATIC ${app_srcs})
 target_include_directories(safefall_app PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(safefall_app PRIVATE ${SAFEFALL_WARNINGS})
-target_link_libraries(safefall_app PUBLIC safefall_api)
+target_link_libraries(safefall_app PUBLIC safefall_api safefall_nao)
 add_executable(safefall server/app/main.cc)
 target_compile_options(safefall PRIVATE ${SAFEFALL_WARNINGS})
 target_link_libraries(safefall PRIVATE safefall_app)

@@ -37,6 +37,16 @@ safefall_test_dir(session_tests DIR session LIBS safefall_session)
 safefall_test_dir(api_tests DIR api LIBS safefall_api)
 safefall_test_dir(app_tests DIR app LIBS safefall_app)
 safefall_test_dir(scenario_tests DIR scenarios LIBS safefall_api TIMEOUT 900)
+safefall_test_dir(nao_tests DIR nao LIBS safefall_nao)
+# The bridge (Python, runs on the robot) and the fake NAO as processes, loopback only.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  foreach(py test_bridge test_py27_syntax)
+    add_test(NAME nao_${py} COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/nao/${py}.py)
+    set_tests_properties(nao_${py} PROPERTIES TIMEOUT 180
+      ENVIRONMENT "SAFEFALL_BIN=$<TARGET_FILE:safefall>;SAFEFALL_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endforeach()
+endif()
 
 # Python client tests and examples (clients/python), through Debian's python3.
 add_subdirectory(python)

@@ -8,5 +8,6 @@ int RunServeCommand(int argc, char** argv);  // server/app/serve_command.cc
 int RunTrialCommand(int argc, char** argv);  // server/app/trial_command.cc
 int RunSweepCommand(int argc, char** argv);  // server/app/sweep_command.cc
 int RunSweepMergeCommand(int argc, char** argv);
+int RunFakeNaoCommand(int argc, char** argv);  // server/app/fake_nao_command.cc
 
 }  // namespace safefall

@@ -17,7 +17,8 @@ constexpr const char* kUsage =
     "  serve        run the live simulation with the HTTP/WebSocket API and the browser viewer\n"
     "  trial        run one headless push trial and print its result as JSON\n"
     "  sweep        run a grid or random sample of trials in parallel; JSON Lines + fall map\n"
-    "  sweep-merge  join the shards of a sharded sweep\n";
+    "  sweep-merge  join the shards of a sharded sweep\n"
+    "  fake-nao     emulate a NAO (MuJoCo behind the robot's LoLA / DCM socket) for the bridge\n";
 
 }  // namespace
 
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   if (command == "serve") return safefall::RunServeCommand(argc - 1, argv + 1);
   if (command == "trial") return safefall::RunTrialCommand(argc - 1, argv + 1);
   if (command == "sweep") return safefall::RunSweepCommand(argc - 1, argv + 1);
+  if (command == "fake-nao") return safefall::RunFakeNaoCommand(argc - 1, argv + 1);
   if (command == "sweep-merge") return safefall::RunSweepMergeCommand(argc - 1, argv + 1);
   std::fprintf(stderr, "safefall: unknown command '%s'\n\n%s", argv[1], kUsage);
   return 2;
