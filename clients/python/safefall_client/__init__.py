@@ -8,10 +8,10 @@ from .client import API_VERSION, OPERATIONS, Client
 from .errors import (ApiError, ProtocolError, SafefallConnectionError, SafefallError,
                      ServerClosedError, VersionMismatchError)
 from .record import UNSET
-from .schemas import (BodyPose, Capabilities, ControllerConfig, ControllerState, Event, Health,
-                      Hello, LivePush, Model, Object, Objects, Profile, Push, PushResult, PushState,
-                      Reset, SimCommand, SimStatus, Snapshot, TrackPoint, TrialEvent,
-                      TrialRequest, TrialResult)
+from .schemas import (BodyPose, Capabilities, ControllerConfig, ControllerState, Event, Frame,
+                      Health, Hello, LivePush, Model, Object, Objects, PlanCandidate, Profile,
+                      Push, PushResult, PushState, Reset, SimCommand, SimStatus, Snapshot,
+                      TrackPoint, TrialEvent, TrialRequest, TrialResult)
 from .sweep import ProgressBar, SweepRow, run_sweep
 
 __version__ = "1.0.0"  # major = API_VERSION; minor/patch = client changes
@@ -19,8 +19,9 @@ __version__ = "1.0.0"  # major = API_VERSION; minor/patch = client changes
 __all__ = [
     "API_VERSION", "OPERATIONS", "Client", "UNSET", "ApiError", "ProtocolError",
     "SafefallConnectionError", "SafefallError", "ServerClosedError", "VersionMismatchError",
-    "BodyPose", "Capabilities", "ControllerConfig", "ControllerState", "Event", "Health", "Hello", "LivePush",
-    "Model", "Object", "Objects", "Profile", "Push", "PushResult", "PushState", "Reset",
-    "SimCommand", "SimStatus", "Snapshot", "TrackPoint", "TrialEvent", "TrialRequest",
-    "TrialResult", "ProgressBar", "SweepRow", "run_sweep", "__version__",
+    "BodyPose", "Capabilities", "ControllerConfig", "ControllerState", "Event", "Frame",
+    "Health", "Hello", "LivePush", "Model", "Object", "Objects", "PlanCandidate", "Profile",
+    "Push", "PushResult", "PushState", "Reset", "SimCommand", "SimStatus", "Snapshot",
+    "TrackPoint", "TrialEvent", "TrialRequest", "TrialResult", "ProgressBar", "SweepRow",
+    "run_sweep", "__version__",
 ]

@@ -31,6 +31,8 @@ PENDING_FIELDS = {
     "PushState": ("kind", "speed_mps"),
     "Health": ("capabilities",),
     "Model": ("capabilities",),
+    "ControllerState": ("candidates", "clearance_m", "no_safe_action", "shaping_used"),
+    "TrialResult": ("plan_candidates", "predicted_clearance_m", "shaping_used", "frames"),
 }
 # Fields whose enum the server is dropping (any string then): the check accepts the spec's
 # enum while it is still there.
@@ -104,6 +106,18 @@ class BodyPose(Record):
 
 
 @dataclasses.dataclass
+class PlanCandidate(Record):
+    """One candidate the fall controller's planner weighed at the trigger."""
+
+    action: Optional[str] = None
+    inertia_shaping: Optional[bool] = None
+    predicted_heading_deg: Optional[float] = None
+    clearance_m: Optional[float] = opt(nullable=True)  # negative: overlap; None: no objects
+    trusted: Optional[bool] = None
+    chosen: Optional[bool] = None
+
+
+@dataclasses.dataclass
 class ControllerState(Record):
     """Snapshot.controller: the fall controller's phase and its current prediction."""
 
@@ -118,6 +132,10 @@ class ControllerState(Record):
     time_to_fall_s: Optional[float] = opt(nullable=True)
     trigger_time_s: Optional[float] = opt(nullable=True)
     trigger_lean_deg: Optional[float] = None
+    candidates: Optional[List[PlanCandidate]] = None
+    clearance_m: Optional[float] = opt(nullable=True)
+    no_safe_action: Optional[bool] = None
+    shaping_used: Optional[bool] = None
 
 
 @dataclasses.dataclass
@@ -272,6 +290,14 @@ class TrialEvent(Record):
 
 
 @dataclasses.dataclass
+class Frame(Record):
+    """TrialResult.frames: the body poses at one instant (for replay)."""
+
+    t: Optional[float] = None
+    bodies: Optional[List[BodyPose]] = None
+
+
+@dataclasses.dataclass
 class TrialResult(Record):
     """A finished trial (POST /trials, GET /trials[/id]). `com_track` rows are
     [t_s, x_m, y_m, z_m] every 10 ms; summaries (GET /trials without full) have no tracks."""
@@ -294,6 +320,10 @@ class TrialResult(Record):
     track: Optional[List[TrackPoint]] = None
     events: Optional[List[TrialEvent]] = None
     request: Optional[TrialRequest] = None
+    plan_candidates: Optional[List[PlanCandidate]] = None
+    predicted_clearance_m: Optional[float] = opt(nullable=True)
+    shaping_used: Optional[bool] = None
+    frames: Optional[List[Frame]] = None
 
 
 @dataclasses.dataclass
