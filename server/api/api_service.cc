@@ -84,9 +84,10 @@ void ApiService::Reset(const json& body, ApiReply reply) {
 
 void ApiService::Push(const json& body, ApiReply reply) {
   PushSpec p;
+  bool reset_first = false;
   ApiError e;
-  if (!ParsePush(body, &p, &e)) return reply(ApiResult::Fail(std::move(e)));
-  live_->Push(std::move(p), Reply(std::move(reply), [](const CommandOutcome& o) {
+  if (!ParseLivePush(body, &p, &reset_first, &e)) return reply(ApiResult::Fail(std::move(e)));
+  live_->Push(std::move(p), reset_first, Reply(std::move(reply), [](const CommandOutcome& o) {
                 return json{{"push_id", o.push_id}, {"applied_at_s", o.applied_at_s}};
               }));
 }

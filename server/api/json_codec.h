@@ -90,6 +90,10 @@ struct ResetRequest {
 // POST /api/v1/push: {"heading_deg", "force_N", "duration_s", "body"?, "height_m"?,
 // "release_on_trigger"?}. `body` is checked for form only (the simulation knows the names).
 [[nodiscard]] bool ParsePush(const nlohmann::json& body, PushSpec* out, ApiError* error);
+// The live push (POST /api/v1/push, WebSocket op push): ParsePush's fields plus "reset_first"
+// (boolean, default false: the push is refused unless the robot is balancing).
+[[nodiscard]] bool ParseLivePush(const nlohmann::json& body, PushSpec* out, bool* reset_first,
+                                 ApiError* error);
 
 // PUT /api/v1/controller: every field optional; present fields replace the current ones.
 struct ControllerPatch {

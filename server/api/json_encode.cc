@@ -183,7 +183,8 @@ nlohmann::json TrialSummaryToJson(const TrialResult& r) {
               {"objects_hit", r.objects_hit},
               {"trigger_time_s", OptNumber(r.trigger_time_s)},
               {"fall_end_time_s", OptNumber(r.fall_end_time_s)},
-              {"events", std::move(events)}};
+              {"events", std::move(events)},
+              {"request", ToJson(r.request)}};  // what the trial was: its table row needs it
 }
 
 nlohmann::json ToJson(const TrialResult& r) {
@@ -206,7 +207,6 @@ nlohmann::json ToJson(const TrialResult& r) {
     frames.push_back(json{{"t", Round(f.t_s)}, {"bodies", BodiesJson(f.bodies)}});
   }
   j["frames"] = std::move(frames);
-  j["request"] = ToJson(r.request);
   return j;
 }
 

@@ -462,6 +462,19 @@ bool ParsePush(const nlohmann::json& body, PushSpec* out, ApiError* error) {
   return true;
 }
 
+bool ParseLivePush(const nlohmann::json& body, PushSpec* out, bool* reset_first, ApiError* error) {
+  if (!body.is_object()) return Fail(error, Path{}, "the push body must be a JSON object");
+  bool reset = false;
+  json rest = body;
+  if (const json* v = Find(body, "reset_first")) {
+    if (!ReadBool(*v, Path{"", "push"}.Child("reset_first"), &reset, error)) return false;
+    rest.erase("reset_first");
+  }
+  if (!ParsePush(rest, out, error)) return false;
+  *reset_first = reset;
+  return true;
+}
+
 bool ParseControllerPatch(const nlohmann::json& body, ControllerPatch* out, ApiError* error) {
   return ParseControllerPatchAt(body, Path{}, out, error);
 }

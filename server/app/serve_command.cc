@@ -39,12 +39,16 @@ constexpr const char* kServeUsage =
     "  --model-dir DIR     directory with scene.xml and nao.xml (default: models/nao)\n"
     "  --objects JSON|none objects of the live scene, e.g. '[{\"name\":\"vase\",\"x_m\":0.35,"
     "\"y_m\":0,\"radius_m\":0.06}]'\n"
-    "                      (default: one cylinder 'object0' 0.35 m in front of the robot)\n"
+    "                      (default: none; place them in the viewer or with PUT /api/v1/objects)\n"
+    "  --demo-scene        the paper's Fig. 1 scene: one cylinder 'vase' 0.35 m in front of the\n"
+    "                      robot (same as --objects with that object)\n"
     "  --paused            start with the simulation paused\n"
     "  -h, --help          this text\n";
 
-constexpr const char* kDefaultObjects =
-    R"({"objects":[{"name":"object0","x_m":0.35,"y_m":0.0,"radius_m":0.06,"height_m":0.3}]})";
+constexpr const char* kNoObjects = R"({"objects":[]})";
+// The paper's Fig. 1: an object right in front of a robot pushed from behind.
+constexpr const char* kDemoSceneObjects =
+    R"({"objects":[{"name":"vase","x_m":0.35,"y_m":0.0,"radius_m":0.06,"height_m":0.3}]})";
 
 int UsageError(const std::string& message) {
   std::fprintf(stderr, "safefall serve: %s\n(see safefall serve --help)\n", message.c_str());
@@ -69,7 +73,7 @@ int RunServeCommand(int argc, char** argv) {
   std::string backend = "sim";
   std::string profile_name = "ideal";
   std::string model_dir = DefaultModelDir();
-  std::string objects_text = kDefaultObjects;
+  std::string objects_text = kNoObjects;
   long max_trials = static_cast<long>(TrialStore::kDefaultCapacity);
   long trial_workers = 1;
   bool paused = false;
@@ -82,6 +86,10 @@ int RunServeCommand(int argc, char** argv) {
     }
     if (arg == "--paused") {
       paused = true;
+      continue;
+    }
+    if (arg == "--demo-scene") {
+      objects_text = kDemoSceneObjects;
       continue;
     }
     // Every other option takes a value: "--name value" or "--name=value".
@@ -121,8 +129,8 @@ int RunServeCommand(int argc, char** argv) {
     } else if (name == "--model-dir") {
       model_dir = value;
     } else if (name == "--objects") {
-      objects_text = value == "none" ? std::string(R"({"objects":[]})")
-                                     : std::string(R"({"objects":)") + value + "}";
+      objects_text =
+          value == "none" ? std::string(kNoObjects) : std::string(R"({"objects":)") + value + "}";
     } else {
       return UsageError("unknown option '" + name + "'");
     }

@@ -95,9 +95,21 @@ void LiveSession::Reset(std::string pose, std::uint64_t seed, Done done) {
       std::move(done));
 }
 
-void LiveSession::Push(PushSpec push, Done done) {
+void LiveSession::Push(PushSpec push, bool reset_first, Done done) {
   Enqueue(
-      [push = std::move(push)](Simulation& sim, CommandOutcome& out) {
+      [this, push = std::move(push), reset_first](Simulation& sim, CommandOutcome& out) {
+        const std::string not_standing = NotStanding(sim);
+        if (!not_standing.empty()) {
+          if (!reset_first) {
+            out.error = SimError{"conflict",
+                                 "push refused: " + not_standing +
+                                     "; only a balancing robot is pushed (reset it first, or "
+                                     "send reset_first: true)",
+                                 "reset_first"};
+            return;
+          }
+          if (!sim.Reset(sim.pose(), 0, &out.error)) return;
+        }
         const double t_s = sim.time_s();
         const int id = sim.Push(push, &out.error);
         if (id > 0) {
@@ -109,6 +121,15 @@ void LiveSession::Push(PushSpec push, Done done) {
         }
       },
       std::move(done));
+}
+
+std::string LiveSession::NotStanding(Simulation& sim) const {
+  if (trial_fell_) return "the robot fell in the last trial and lies fallen";
+  Snapshot s;
+  sim.FillSnapshot(s);
+  const FallPhase phase = s.controller_status.phase;
+  if (phase == FallPhase::kBalancing) return "";
+  return "the robot is " + std::string(FallPhaseName(phase));
 }
 
 void LiveSession::UpdateController(ControllerUpdate update, Done done) {
@@ -126,6 +147,7 @@ void LiveSession::SetObjects(std::vector<ObjectSpec> objects, Done done) {
         if (sim.SetObjects(objects, &out.error)) {
           out.error = {};
           model_dirty_ = true;
+          trial_fell_ = false;  // the rebuild stood the robot up again
         }
       },
       std::move(done));
@@ -137,6 +159,7 @@ void LiveSession::SetProfile(Profile profile, Done done) {
         if (sim.SetProfile(profile, &out.error)) {
           out.error = {};
           model_dirty_ = true;
+          trial_fell_ = false;
         }
       },
       std::move(done));
@@ -328,6 +351,9 @@ void LiveSession::Publish() {
     Emit(SessionEvent{snapshot->time_s, "fallen", "", 0, 0});
   }
   last_phase_ = phase;
+  // The live phase ends with the trial: once it recorded a fall the robot is fallen (it may
+  // still slide down an object, the controller's own fall detection lagging behind).
+  if (trial_fell_) snapshot->controller_status.phase = FallPhase::kFallen;
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
     latest_ = std::move(snapshot);
@@ -343,6 +369,7 @@ void LiveSession::CollectFinishedTrial() {
   std::optional<TrialResult> result = sim_->TakeFinishedTrial();
   if (!result) return;
   result->source = "live";
+  trial_fell_ = result->fell;
   const double t_s = sim_->time_s();
   std::shared_ptr<const TrialResult> stored = store_->Add(std::move(*result));
   Emit(SessionEvent{t_s, "trial_done", "", stored->id, 0});
@@ -353,6 +380,7 @@ void LiveSession::OnSimEvent(const TrialEvent& event) {
   if (event.event == "fallen") sim_reported_fallen_ = true;
   if (event.event == "reset" || event.event == "push_started" || event.event == "sim_diverged") {
     sim_reported_fallen_ = false;
+    trial_fell_ = false;
     last_phase_ = FallPhase::kBalancing;
   }
   Emit(SessionEvent{event.t_s, event.event, event.detail, 0, 0});

@@ -91,7 +91,10 @@ class LiveSession {
   // (or on the calling thread when the mailbox refuses the command). A rejected command changes
   // nothing. Every outcome carries the pacing state after the command (outcome.sim).
   void Reset(std::string pose, std::uint64_t seed, Done done);  // outcome.snapshot
-  void Push(PushSpec push, Done done);                          // outcome.push_id, applied_at_s
+  // A push needs a standing robot (phase balancing, no fall since the last reset or push): else
+  // it is refused with a conflict, or with reset_first the robot is first reset into its pose.
+  void Push(PushSpec push, bool reset_first, Done done);  // outcome.push_id, applied_at_s
+  void Push(PushSpec push, Done done) { Push(std::move(push), false, std::move(done)); }
   void UpdateController(ControllerUpdate update, Done done);    // outcome.controller
   void SetObjects(std::vector<ObjectSpec> objects, Done done);  // outcome.objects
   void SetProfile(Profile profile, Done done);                  // outcome.profile
@@ -122,6 +125,8 @@ class LiveSession {
   void Publish();
   void Rebase();
   void CollectFinishedTrial();
+  // Why the robot cannot be pushed now ("" if it can): not balancing, or fallen in the last trial.
+  std::string NotStanding(Simulation& sim) const;
   void OnSimEvent(const TrialEvent& event);
   void Emit(SessionEvent event);
   void UpdateConfigCopy();
@@ -149,6 +154,7 @@ class LiveSession {
   Clock::time_point next_publish_;
   FallPhase last_phase_ = FallPhase::kBalancing;
   bool sim_reported_fallen_ = false;
+  bool trial_fell_ = false;   // the live trial ended in a fall: the phase is fallen until a reset
   bool model_dirty_ = false;  // DescribeModel() must be refreshed (objects/profile rebuilt)
   Clock::time_point rtf_wall_start_;
   double rtf_window_sim_s_ = 0.0;    // sim seconds stepped in the current window

@@ -50,6 +50,31 @@ TEST(JsonCodec, PushMatchesContractMessage) {
   EXPECT_TRUE(p.release_on_trigger);
 }
 
+TEST(JsonCodec, LivePushTakesResetFirst) {
+  PushSpec p;
+  bool reset_first = true;
+  ApiError e;
+  ASSERT_TRUE(ParseLivePush(Body(R"({"heading_deg":0,"force_N":20,"duration_s":0.1})"), &p,
+                            &reset_first, &e))
+      << e.message;
+  EXPECT_FALSE(reset_first);
+  ASSERT_TRUE(ParseLivePush(Body(R"({"heading_deg":0,"force_N":20,"duration_s":0.1,
+                                     "reset_first":true})"),
+                            &p, &reset_first, &e))
+      << e.message;
+  EXPECT_TRUE(reset_first);
+  EXPECT_FALSE(ParseLivePush(Body(R"({"heading_deg":0,"force_N":20,"duration_s":0.1,
+                                      "reset_first":1})"),
+                             &p, &reset_first, &e));
+  EXPECT_EQ(e.field, "reset_first");
+  EXPECT_EQ(e.message, "push.reset_first must be a boolean");
+  // Not a field of a trial's push.
+  EXPECT_FALSE(ParsePush(Body(R"({"heading_deg":0,"force_N":20,"duration_s":0.1,
+                                  "reset_first":true})"),
+                         &p, &e));
+  EXPECT_EQ(e.field, "reset_first");
+}
+
 TEST(JsonCodec, PushRejectsEachBadField) {
   const char* cases[] = {
       R"({"force_N":1,"duration_s":0.1})",
@@ -232,6 +257,9 @@ TEST(JsonCodec, TrialEncoding) {
   EXPECT_TRUE(j["time_to_fall_s"].is_null());
   EXPECT_EQ(j["events"][0]["event"], "fall_detected");
   EXPECT_FALSE(TrialSummaryToJson(r).contains("com_track"));
+  // A summary says what the trial was (the viewer's trial table shows push, pose, target).
+  EXPECT_EQ(TrialSummaryToJson(r)["request"]["push"]["force_N"], r.request.push.force_N);
+  EXPECT_EQ(TrialSummaryToJson(r)["request"]["pose"], r.request.pose);
 }
 
 TEST(JsonCodec, ErrorBodyShape) {

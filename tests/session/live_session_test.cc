@@ -261,6 +261,43 @@ TEST_F(LiveSessionTest, LivePushProducesAStoredLiveTrial) {
   EXPECT_FALSE(stored->com_track.empty());
 }
 
+// Pushes only from a standing robot: after a fall the push is refused (409 conflict naming
+// reset_first, nothing changes, no junk trial); with reset_first the robot is reset into its pose
+// and pushed. The live phase ends with the trial: fallen as soon as the trial recorded the fall.
+TEST_F(LiveSessionTest, PushNeedsAStandingRobotAndThePhaseEndsWithTheTrial) {
+  live_->Start();
+  PushSpec push;
+  push.heading_deg = 0;
+  push.force_N = 60;
+  push.duration_s = 0.25;
+  CommandOutcome o = Await([&](LiveSession::Done d) { live_->Push(push, std::move(d)); });
+  ASSERT_TRUE(o.ok()) << o.error.message;
+  SessionEvent done;
+  ASSERT_TRUE(WaitForEvent("trial_done", 30s, &done));
+  auto first = store_.Get(done.trial_id);
+  ASSERT_NE(first, nullptr);
+  ASSERT_TRUE(first->fell);
+  // The trial is over: the phase says fallen now, even while the controller's own detection lags.
+  for (int i = 0; i < 50 && live_->LatestSnapshot()->controller_status.phase != FallPhase::kFallen;
+       ++i) {
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(live_->LatestSnapshot()->controller_status.phase, FallPhase::kFallen);
+  const std::size_t trials_before = store_.size();
+  o = Await([&](LiveSession::Done d) { live_->Push(push, std::move(d)); });
+  EXPECT_EQ(o.error.code, "conflict");
+  EXPECT_EQ(o.error.field, "reset_first");
+  EXPECT_NE(o.error.message.find("fell"), std::string::npos) << o.error.message;
+  EXPECT_FALSE(live_->LatestSnapshot()->push.has_value());
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(store_.size(), trials_before);
+  // reset_first: reset into the pose, then pushed from standing.
+  o = Await([&](LiveSession::Done d) { live_->Push(push, /*reset_first=*/true, std::move(d)); });
+  ASSERT_TRUE(o.ok()) << o.error.message;
+  EXPECT_LT(o.applied_at_s, 0.05) << "the push should act right after the reset";
+  EXPECT_TRUE(WaitForEvent("reset", 2s));
+}
+
 TEST(TrialStore, KeepsTheMostRecentWithIncreasingIds) {
   TrialStore store(3);
   for (int i = 0; i < 5; ++i) store.Add(TrialResult{});
