@@ -5,8 +5,9 @@
 //   (rejected with an Error carrying the API error's `code`, `message`, `field`).
 // Parameters: ConnectionConfig below (backoff, request timeout, stream rate).
 //
-// Emits (via on(name, fn)): 'open' (hello message), 'close', 'state' (snapshot), 'event' (event
-// message), 'status' ({connected, attempt, nextRetry_s}).
+// Emits (via on(name, fn)): 'open' (hello message + newServer: the hello's server_id differs from
+// the last one, i.e. a new server process, not just a new connection), 'close', 'state'
+// (snapshot), 'event' (event message), 'status' ({connected, attempt, nextRetry_s}).
 
 export const ConnectionConfig = {
   initialBackoff_s: 0.25,
@@ -52,7 +53,9 @@ export class Connection {
     this.handlers_ = new Map();
     this.attempt_ = 0;
     this.connected = false;
-    this.sessionId = null;
+    this.sessionId = null;   // this connection's id (new on every connection)
+    this.serverId = null;    // the server process's id (new on a restart)
+    this.hello = null;
     this.retryTimer_ = null;
     this.token_ = new URLSearchParams(location.search).get('token');
   }
@@ -82,6 +85,11 @@ export class Connection {
 
   start() {
     this.connect_();
+  }
+
+  // Closes the current connection (it reconnects by itself): what a network drop does.
+  drop() {
+    this.ws_?.close();
   }
 
   connect_() {
@@ -131,12 +139,14 @@ export class Connection {
     }
     switch (msg.type) {
       case 'hello': {
-        const newSession = this.sessionId !== null && msg.session_id !== this.sessionId;
+        const newServer = this.serverId !== null && msg.server_id !== this.serverId;
         this.sessionId = msg.session_id ?? null;
+        this.serverId = msg.server_id ?? null;
+        this.hello = msg;
         this.connected = true;
         this.attempt_ = 0;
         this.emit_('status', { connected: true, attempt: 0 });
-        this.emit_('open', { ...msg, newSession });
+        this.emit_('open', { ...msg, newServer });
         break;
       }
       case 'state':

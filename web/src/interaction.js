@@ -1,5 +1,5 @@
-// Mouse and touch on the 3D view: drag on the robot to push it, drag an object to move it, click
-// the floor to place an object. Orbiting (left drag elsewhere), panning (right drag) and zooming
+// Mouse and touch on the 3D view: drag on the robot to push it; in place mode (or with Shift) drag
+// an object to move it and click the floor to place one. A plain click never changes the scene. Orbiting (left drag elsewhere), panning (right drag) and zooming
 // (wheel) stay with OrbitControls.
 //
 // Reads: pointer events on the viewport; scene picking (scene3d.js).
@@ -17,8 +17,9 @@ export const InteractionConfig = {
 };
 
 export class Interaction {
-  // hooks: {push(heading_deg), canPlaceObject(), newObjectSize() → {radius_m, height_m}, toast(msg),
-  //         pushForceLabel() → string}
+  // hooks: {push(heading_deg), canEditObjects(pointerEvent) → place mode on or Shift held,
+  //         addObject(x_m, y_m, size), moveObject(name, x_m, y_m),
+  //         newObjectSize() → {radius_m, height_m}, pushForceLabel() → string, isReplaying()}
   constructor(viewport, scene, overlays, objects, hooks, config = InteractionConfig) {
     this.config_ = { ...InteractionConfig, ...config };
     this.scene_ = scene;
@@ -47,7 +48,7 @@ export class Interaction {
     this.down_ = { x: e.clientX, y: e.clientY, at: performance.now() };
     if (this.hooks_.isReplaying?.()) return;
     // An object under the pointer?
-    if (this.overlays_.isVisible('objects')) {
+    if (this.overlays_.isVisible('objects') && this.hooks_.canEditObjects?.(e)) {
       const hits = this.scene_.pick(e, this.objects_.group);
       if (hits.length) {
         const name = hits[0].object.userData.objectName;
@@ -123,12 +124,7 @@ export class Interaction {
     this.hint_.classList.add('hidden');
     if (d) {
       if (d.kind === 'object' && d.to) {
-        try {
-          await this.objects_.move(d.name, d.to[0], d.to[1]);
-        } catch (err) {
-          this.hooks_.toast?.(`Could not move ${d.name}: ${err.message}`);
-          this.objects_.set(this.objects_.objects);
-        }
+        await this.hooks_.moveObject(d.name, d.to[0], d.to[1]);
       } else if (d.kind === 'push' && d.to) {
         const dx = d.to[0] - d.from[0], dy = d.to[1] - d.from[1];
         if (Math.hypot(dx, dy) >= this.config_.minPushDrag_m) this.hooks_.push?.(headingDegFromVector(dx, dy));
@@ -141,15 +137,11 @@ export class Interaction {
     if (!down || e.button !== 0 || e.target !== this.canvas_) return;
     const moved = Math.hypot(e.clientX - down.x, e.clientY - down.y);
     if (moved > this.config_.clickMaxMove_px || performance.now() - down.at > this.config_.clickMaxTime_ms) return;
-    if (!this.hooks_.canPlaceObject?.()) return;
+    if (!this.hooks_.canEditObjects?.(e)) return;
     const p = this.scene_.pointOnPlane(e, 0);
     if (!p) return;
     const size = this.hooks_.newObjectSize?.() ?? {};
-    try {
-      await this.objects_.add(p[0], p[1], size.radius_m, size.height_m);
-    } catch (err) {
-      this.hooks_.toast?.(`Could not place an object: ${err.message}`);
-    }
+    await this.hooks_.addObject(p[0], p[1], size);
   }
 
   cancel_() {

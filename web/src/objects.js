@@ -23,6 +23,11 @@ export class ObjectLayer {
     this.hit_ = new Set();
     this.meshes_ = new Map();
     this.listeners_ = [];
+    this.undo_ = [];  // lists before each change made here, most recent last
+  }
+
+  get canUndo() {
+    return this.undo_.length > 0;
   }
 
   onChange(fn) {
@@ -78,11 +83,27 @@ export class ObjectLayer {
     }
   }
 
-  // Sends a new list to the server; resolves with the list the server holds.
-  async send_(objects) {
+  // Sends a new list to the server; resolves with the list the server holds. The list before
+  // goes on the undo stack (not when undoing).
+  async send_(objects, undoable = true) {
+    const before = this.objects.map((o) => ({ ...o }));
     const result = await this.connection_.request('objects', { objects });
+    if (undoable) this.undo_.push(before);
+    if (this.undo_.length > 50) this.undo_.shift();
     this.set(result?.objects ?? objects);
     return this.objects;
+  }
+
+  // Restores the list before the last change made here.
+  async undo() {
+    const prev = this.undo_.pop();
+    if (!prev) return this.objects;
+    try {
+      return await this.send_(prev, false);
+    } catch (e) {
+      this.undo_.push(prev);
+      throw e;
+    }
   }
 
   add(x_m, y_m, radius_m = this.config_.newRadius_m, height_m = this.config_.newHeight_m) {

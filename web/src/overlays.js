@@ -29,6 +29,7 @@ export const kOverlays = [
   { key: 'predicted', color: '#fab005', label: 'Predicted fall direction' },
   { key: 'target', color: '#2b8a3e', label: 'Target fall direction' },
   { key: 'push', color: '#c92a2a', label: 'Push force (while acting)' },
+  { key: 'candidates', color: '#0c8599', label: 'auto: candidates weighed (chosen: bold)' },
   { key: 'objects', color: '#868e96', label: 'Objects to avoid' },
   { key: 'fsr', color: '#1c7ed6', label: 'Foot pressure (FSR) bars' },
 ];
@@ -47,6 +48,29 @@ function flatMaterial(key, opacity = 1) {
     side: THREE.DoubleSide,
     depthWrite: opacity >= 1,
   });
+}
+
+// A small camera-facing text label (world units), for arrows whose colour alone would not say what they are.
+export function labelSprite(text, color, height_m = 0.028) {
+  const c = document.createElement('canvas');
+  const ctx = c.getContext('2d');
+  ctx.font = 'bold 40px system-ui, sans-serif';
+  const w = Math.ceil(ctx.measureText(text).width) + 12;
+  c.width = w;
+  c.height = 52;
+  ctx.font = 'bold 40px system-ui, sans-serif';
+  ctx.fillStyle = 'rgba(255,255,255,0.8)';
+  ctx.fillRect(0, 0, w, 52);
+  ctx.fillStyle = color;
+  ctx.textBaseline = 'middle';
+  ctx.fillText(text, 6, 28);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, transparent: true }));
+  sprite.scale.set((height_m * w) / 52, height_m, 1);
+  sprite.raycast = () => {};
+  sprite.userData.label = text;
+  return sprite;
 }
 
 class GrowingLine {
@@ -151,10 +175,21 @@ export class Overlays {
     this.groups_.default.add(this.default_);
     this.groups_.predicted.add(this.predicted_);
     this.groups_.target.add(this.target_);
+    // Text at each arrow's head: colour is not the only cue.
+    this.arrowLabels_ = new Map([
+      [this.default_, [labelSprite('no action', '#495057'), L * 0.7]],
+      [this.predicted_, [labelSprite('predicted', '#e67700'), L]],
+      [this.target_, [labelSprite('target', '#2b8a3e'), L * 0.85]],
+    ]);
+    for (const [arrow, [label]] of this.arrowLabels_) arrow.parent.add(label);
 
     // Push arrow: points toward the push heading, its head at the pushed body.
     this.push_ = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), zero, 0.3, colorOf('push'), 0.07, 0.05);
     this.groups_.push.add(this.push_);
+
+    // auto's candidates: one thin arrow per candidate action toward its predicted heading, the
+    // chosen one long and bold; each labelled with its action (built in setCandidates).
+    this.candidates_ = [];
 
     // Replay: the whole CoM ground track of the trial and a marker at the scrubber time.
     this.replayGroup = new THREE.Group();
@@ -187,6 +222,7 @@ export class Overlays {
       o.renderOrder = 22;
     });
 
+    this.traceTime_s = null;
     this.visible_ = {};
     for (const o of kOverlays) this.setVisible(o.key, true);
     this.hideDynamic_();
@@ -213,10 +249,54 @@ export class Overlays {
     this.default_.visible = false;
     this.target_.visible = false;
     this.push_.visible = false;
+    for (const [label] of this.arrowLabels_.values()) label.visible = false;
   }
 
   clearTrace() {
     this.trace_.clear();
+    this.traceTime_s = null;
+  }
+
+  // auto's candidates [{action, predicted_heading_deg, clearance_m, chosen}] from the CoM ground
+  // point origin_W (or [] to hide them).
+  setCandidates(list, origin_W) {
+    const g = this.groups_.candidates;
+    const o = origin_W ?? [0, 0];
+    g.position.set(o[0], o[1], 0);  // the arrows start at the CoM ground point
+    const key = JSON.stringify(list ?? []);
+    if (key === this.candidatesKey_) return;
+    this.candidatesKey_ = key;
+    for (const c of this.candidates_) {
+      c.traverse((o) => { o.geometry?.dispose(); o.material?.map?.dispose(); o.material?.dispose(); });
+      c.removeFromParent();
+    }
+    this.candidates_ = [];
+    for (const c of list ?? []) {
+      if (!Number.isFinite(c.predicted_heading_deg)) continue;
+      const [dx, dy] = directionFromHeadingDeg(c.predicted_heading_deg);
+      const L = this.config_.directionArrowLength_m * (c.chosen ? 1.0 : 0.65);
+      const a = new THREE.ArrowHelper(new THREE.Vector3(dx, dy, 0), new THREE.Vector3(0, 0, 0.012), L,
+        c.chosen ? '#0b7285' : '#66d9e8', c.chosen ? 0.09 : 0.05, c.chosen ? 0.06 : 0.03);
+      const group = new THREE.Group();
+      group.add(a);
+      group.userData.action = c.action;
+      group.userData.chosen = !!c.chosen;
+      const label = labelSprite(`${c.action}${Number.isFinite(c.clearance_m) ? ` ${c.clearance_m.toFixed(2)} m` : ''}`, c.chosen ? '#0b7285' : '#1098ad');
+      label.position.set(dx * (L + 0.05), dy * (L + 0.05), 0.03);
+      group.add(label);
+      group.traverse((q) => {
+        if (!q.material) return;
+        q.material.depthTest = false;
+        q.material.transparent = true;
+        q.renderOrder = 23;
+      });
+      g.add(group);
+      this.candidates_.push(group);
+    }
+  }
+
+  candidateArrows() {
+    return this.candidates_.map((c) => ({ action: c.userData.action, chosen: c.userData.chosen }));
   }
 
   // Updates every live overlay from one (interpolated) snapshot.
@@ -265,6 +345,11 @@ export class Overlays {
       this.comBall_.position.set(com[0], com[1], com[2]);
       this.comGround_.position.set(com[0], com[1], lift.com);
       this.comDrop_.set([[com[0], com[1], lift.com], [com[0], com[1], com[2]]]);
+      // Sim time going back is a reset: the trace starts again (no segment back to the old fall).
+      if (Number.isFinite(s.time_s)) {
+        if (this.traceTime_s !== null && s.time_s < this.traceTime_s) this.trace_.clear();
+        this.traceTime_s = s.time_s;
+      }
       const last = this.trace_.last();
       if (!last || Math.hypot(last[0] - com[0], last[1] - com[1]) >= this.config_.traceMinStep_m) {
         this.trace_.push([com[0], com[1], lift.trace]);
@@ -301,14 +386,18 @@ export class Overlays {
   }
 
   setArrow_(arrow, origin, heading_deg) {
+    const [label, L] = this.arrowLabels_.get(arrow);
     if (heading_deg === null || heading_deg === undefined || !Number.isFinite(heading_deg)) {
       arrow.visible = false;
+      label.visible = false;
       return;
     }
     const [dx, dy] = directionFromHeadingDeg(heading_deg);
     arrow.position.copy(origin);
     arrow.setDirection(new THREE.Vector3(dx, dy, 0));
     arrow.visible = true;
+    label.position.set(origin.x + dx * (L + 0.05), origin.y + dy * (L + 0.05), 0.03);
+    label.visible = true;
   }
 
   // Replay: track = [[t, x, y, z], ...] (com_track of a trial) or null to leave replay.

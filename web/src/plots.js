@@ -1,47 +1,72 @@
-// uPlot plots: the CoM ground track seen from above (the paper's Figs. 9–13) of recent trials,
-// one colour per strategy; lean angle and CoM height against time (live or a replayed trial).
+// uPlot plots: the CoM ground track seen from above (the paper's Figs. 9–13) of recent trials, with
+// the scene's objects and the target direction; lean angle and CoM height against time (live or a
+// replayed trial). Each trial has its own colour and, as a second cue, a line style per support
+// action and its number at the end of its track; the legend below the plot scrolls; hovering
+// shows the values under the pointer; the replayed trial is drawn bold, the others faded.
 //
-// Reads: trial results (com_track [[t, x, y, z], ...], support_action_used, inertia_shaping),
-//   live snapshots (time_s, lean_deg, com).
-// Writes: two uPlot charts into the given containers.
+// Reads: trial results (com_track [[t, x, y, z], ...], support_action_used, inertia_shaping,
+//   request), live snapshots (time_s, lean_deg, com), the scene's objects and target heading.
+// Writes: two uPlot charts, the legend list and the two readouts given to the constructors.
 // Parameters: PlotConfig below.
 
 import uPlot from 'uplot';
-import { fmt } from './frames.js';
+import { fmt, directionFromHeadingDeg } from './frames.js';
+import { strategyText } from './trial_fields.js';
 
 export const PlotConfig = {
   liveWindow_s: 12,
   liveMaxSamples: 3000,
-  redrawPeriod_ms: 100,
   maxTrialsShown: 8,
   minTrackSpan_m: 0.3,
+  hoverRadius_px: 14,
+  targetRayLength_m: 0.35,
+  minHeightSpan_m: 0.05,
+  minLeanSpan_deg: 5,
 };
 
-// One colour per strategy (support action + inertia shaping).
-const kStrategyColors = {
-  none: '#495057',
-  auto: '#1971c2',
-  lift_left: '#2b8a3e',
-  lift_right: '#e8590c',
-  step_left: '#7048e8',
-  step_right: '#c2255c',
+// One colour per trial (by id, so it stays when the list moves), a line style per support action.
+const kTrialColors = ['#1971c2', '#e8590c', '#2b8a3e', '#c2255c', '#7048e8', '#0b7285', '#a61e4d', '#5c940d', '#d9480f', '#364fc7'];
+const kActionDash = {
+  none: [],
+  lift_left: [8, 4],
+  lift_right: [8, 4],
+  step_left: [2, 3],
+  step_right: [2, 3],
+  auto: [10, 3, 2, 3],
 };
-const kShapingColors = ['#0b7285', '#5c940d', '#d6336c', '#f59f00', '#3b5bdb', '#862e9c'];
 
-export function strategyKey(trial) {
-  const a = trial.support_action_used ?? trial.support_action ?? 'none';
-  return trial.inertia_shaping ? `${a} + inertia shaping` : a;
+export function trialStyle(trial) {
+  const id = Number.isFinite(trial.id) ? trial.id : 0;
+  const action = trial.support_action_used ?? 'none';
+  return {
+    color: kTrialColors[((id % kTrialColors.length) + kTrialColors.length) % kTrialColors.length],
+    dash: kActionDash[action] ?? [],
+    width: trial.inertia_shaping ? 3 : 2,
+  };
 }
 
-export function strategyColor(key) {
-  if (kStrategyColors[key]) return kStrategyColors[key];
-  const base = key.replace(' + inertia shaping', '');
-  const names = Object.keys(kStrategyColors);
-  const i = Math.max(0, names.indexOf(base));
-  return kShapingColors[i % kShapingColors.length];
+// A small inline SVG line in a trial's colour and dash (legend and table swatches).
+export function styleSwatchSvg(style) {
+  const dash = style.dash.length ? ` stroke-dasharray="${style.dash.map((d) => d * 0.6).join(' ')}"` : '';
+  return `<svg class="line-swatch" width="22" height="8" aria-hidden="true"><line x1="1" y1="4" x2="21" y2="4" stroke="${style.color}" stroke-width="${style.width}"${dash}/></svg>`;
 }
 
 const kAxisStyle = { font: '11px system-ui, sans-serif', labelFont: '11px system-ui, sans-serif', labelSize: 16, labelGap: 0 };
+
+// Tick labels with as many decimals as the tick spacing needs (never one label repeated).
+export function tickLabels(ticks, scale = 1) {
+  const step = ticks.length > 1 ? Math.abs(ticks[1] - ticks[0]) : 1;
+  const digits = Math.max(0, Math.min(6, Math.ceil(-Math.log10(step) - 1e-9)));
+  return ticks.map((v) => fmt(v * scale, digits));
+}
+
+// A range of at least minSpan around [lo, hi].
+function paddedRange(lo, hi, minSpan) {
+  if (!Number.isFinite(lo) || !Number.isFinite(hi)) return [0, minSpan];
+  const c = (lo + hi) / 2;
+  const half = Math.max(minSpan, (hi - lo) * 1.1) / 2;
+  return [c - half, c + half];
+}
 
 // Draws a series' points in data order (uPlot's builders assume sorted x).
 function orderedLinePath(u, seriesIdx) {
@@ -65,26 +90,25 @@ function orderedLinePath(u, seriesIdx) {
   return { stroke: path, fill: null, clip: null, flags: 0 };
 }
 
-// Plot area size that fits the container together with uPlot's title and legend.
 function sizeOf(el, minH, plot = null) {
-  let extra_px = 0;
-  if (plot) {
-    extra_px += plot.root.querySelector('.u-title')?.offsetHeight ?? 0;
-    extra_px += plot.root.querySelector('.u-legend')?.offsetHeight ?? 0;
-  } else {
-    extra_px = 48;  // before the first layout: title + one legend row
-  }
-  return { width: Math.max(200, el.clientWidth - 4), height: Math.max(minH, el.clientHeight - extra_px - 4) };
+  const extra_px = plot ? (plot.root.querySelector('.u-title')?.offsetHeight ?? 0) : 20;
+  return { width: Math.max(160, el.clientWidth - 4), height: Math.max(minH, el.clientHeight - extra_px - 4) };
 }
 
-// Top view of CoM ground tracks. Plot axes: horizontal = world y, LEFT to the left (so the plotted
-// value is −y and the tick labels show y), vertical = world x forward up.
+// Top view of CoM ground tracks. Plot axes: horizontal = world y, LEFT to the left (the plotted
+// value is −y and the tick labels show y), vertical = world x forward up; equal scale.
 export class TrackPlot {
-  constructor(container, config = PlotConfig) {
+  // elements: {legend, readout} (optional).
+  constructor(container, elements = {}, config = PlotConfig) {
     this.config_ = { ...PlotConfig, ...config };
     this.container_ = container;
+    this.legend_ = elements.legend ?? null;
+    this.readout_ = elements.readout ?? null;
     this.trials_ = [];
-    this.live_ = { xs: [], ys: [] };
+    this.live_ = { xs: [], ys: [], t: null };
+    this.objects_ = [];
+    this.target_deg = null;
+    this.highlight = null;  // id of the replayed trial
     this.bounds_ = { ux: [-0.15, 0.15], uy: [-0.15, 0.15] };
     this.plot_ = null;
     this.build_();
@@ -97,30 +121,140 @@ export class TrackPlot {
     const data = [null];
     const facets = () => [{ scale: 'u', auto: false }, { scale: 'v', auto: false }];
     for (const t of this.trials_) {
-      series.push({ label: t.label, stroke: t.color, width: 2, facets: facets(), paths: orderedLinePath, points: { show: false } });
+      const hi = this.highlight === null || this.highlight === t.id;
+      const color = hi ? t.style.color : `${t.style.color}55`;
+      series.push({ label: t.label, stroke: color, width: this.highlight === t.id ? t.style.width + 2 : t.style.width, dash: t.style.dash,
+        facets: facets(), paths: orderedLinePath, points: { show: false } });
       data.push([t.us, t.vs]);
     }
-    series.push({ label: 'live', stroke: '#adb5bd', width: 1.5, dash: [4, 3], facets: facets(), paths: orderedLinePath, points: { show: false } });
+    series.push({ label: 'live', stroke: '#868e96', width: 1.5, dash: [4, 3], facets: facets(), paths: orderedLinePath, points: { show: false } });
     data.push([this.live_.xs, this.live_.ys]);
     const range = (axis) => (u) => this.range_(u, axis);
     const opts = {
       mode: 2,
       ...sizeOf(this.container_, 120),
-      title: 'CoM ground track (top view)',
-      legend: { live: false },
+      title: 'CoM ground track (top view, m)',
+      legend: { show: false },
       cursor: { show: false },
       scales: { u: { time: false, range: range('u') }, v: { time: false, range: range('v') } },
       axes: [
-        { scale: 'u', label: '← left    y (m)    right →', values: (u, ticks) => ticks.map((v) => (-v).toFixed(2)), ...kAxisStyle, size: 28 },
-        { scale: 'v', label: 'x forward (m)', ...kAxisStyle, size: 40 },
+        { scale: 'u', label: '← robot\'s left    y (m)    robot\'s right →', values: (u, ticks) => tickLabels(ticks, -1), ...kAxisStyle, size: 28 },
+        { scale: 'v', label: 'x forward (m)', values: (u, ticks) => tickLabels(ticks), ...kAxisStyle, size: 40 },
       ],
       series,
+      hooks: { draw: [(u) => this.drawScene_(u)] },
     };
     this.plot_ = new uPlot(opts, data, this.container_);
-    requestAnimationFrame(() => this.resize_());  // the legend's height is known after layout
+    this.plot_.over.addEventListener('mousemove', (e) => this.hover_(e));
+    this.plot_.over.addEventListener('mouseleave', () => this.setReadout_('hover a track'));
+    this.renderLegend_();
+    requestAnimationFrame(() => this.resize_());
   }
 
-  // Equal metres per pixel on both axes, around all tracks.
+  renderLegend_() {
+    if (!this.legend_) return;
+    this.legend_.textContent = '';
+    const add = (html, text, id, cls = '') => {
+      const li = document.createElement('li');
+      li.innerHTML = html;
+      li.append(text);
+      if (id !== undefined) li.dataset.id = String(id);
+      if (cls) li.className = cls;
+      this.legend_.appendChild(li);
+    };
+    for (const t of this.trials_) {
+      add(styleSwatchSvg(t.style), t.label, t.id, this.highlight === t.id ? 'highlight' : (this.highlight !== null ? 'faded' : ''));
+    }
+    add(styleSwatchSvg({ color: '#868e96', dash: [4, 3], width: 1.5 }), 'live CoM');
+    if (this.objects_.length) add('<span class="legend-object"></span>', 'objects (true size)');
+    if (this.target_deg !== null) add(styleSwatchSvg({ color: '#2b8a3e', dash: [6, 3], width: 2 }), `target ${fmt(this.target_deg, 0)}°`);
+  }
+
+  // Objects (circles at true size) and the target ray from the robot's start.
+  drawScene_(u) {
+    const ctx = u.ctx;
+    const px = (x, y) => [u.valToPos(-y, 'u', true), u.valToPos(x, 'v', true)];
+    ctx.save();
+    const mpp = (u.scales.u.max - u.scales.u.min) / Math.max(1, u.bbox.width);  // metres per canvas px
+    for (const o of this.objects_) {
+      const [X, Y] = px(o.x_m, o.y_m);
+      ctx.beginPath();
+      ctx.arc(X, Y, Math.max(2, o.radius_m / mpp), 0, 2 * Math.PI);
+      ctx.fillStyle = o.hit ? 'rgba(224,49,49,.35)' : 'rgba(134,142,150,.3)';
+      ctx.strokeStyle = o.hit ? '#e03131' : '#495057';
+      ctx.lineWidth = 1.5;
+      ctx.fill();
+      ctx.stroke();
+      ctx.fillStyle = '#343a40';
+      ctx.font = `${Math.round(10 * devicePixelRatio)}px system-ui, sans-serif`;
+      ctx.fillText(o.name, X + 4 + o.radius_m / mpp, Y);
+    }
+    if (this.target_deg !== null) {
+      const start = this.start_();
+      const [dx, dy] = directionFromHeadingDeg(this.target_deg);
+      const L = this.config_.targetRayLength_m;
+      const [X0, Y0] = px(start[0], start[1]);
+      const [X1, Y1] = px(start[0] + dx * L, start[1] + dy * L);
+      ctx.strokeStyle = '#2b8a3e';
+      ctx.lineWidth = 2 * devicePixelRatio;
+      ctx.setLineDash([6 * devicePixelRatio, 3 * devicePixelRatio]);
+      ctx.beginPath();
+      ctx.moveTo(X0, Y0);
+      ctx.lineTo(X1, Y1);
+      ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.fillStyle = '#2b8a3e';
+      ctx.font = `${Math.round(10 * devicePixelRatio)}px system-ui, sans-serif`;
+      ctx.fillText(`target ${fmt(this.target_deg, 0)}°`, X1 + 3, Y1);
+    }
+    // Second cue: each trial's number at the end of its track.
+    ctx.font = `bold ${Math.round(10 * devicePixelRatio)}px system-ui, sans-serif`;
+    for (const t of this.trials_) {
+      const n = t.us.length;
+      if (!n) continue;
+      const X = u.valToPos(t.us[n - 1], 'u', true), Y = u.valToPos(t.vs[n - 1], 'v', true);
+      ctx.fillStyle = this.highlight === null || this.highlight === t.id ? t.style.color : `${t.style.color}77`;
+      ctx.beginPath();
+      ctx.arc(X, Y, 3 * devicePixelRatio, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.fillText(`#${t.id}`, X + 4, Y - 4);
+    }
+    ctx.restore();
+  }
+
+  start_() {
+    const t = this.trials_.find((q) => q.id === this.highlight) ?? this.trials_[0];
+    if (t && t.us.length) return [t.vs[0], -t.us[0]];
+    if (this.live_.xs.length) return [this.live_.ys[0], -this.live_.xs[0]];
+    return [0, 0];
+  }
+
+  hover_(e) {
+    const u = this.plot_;
+    const r = u.over.getBoundingClientRect();
+    const mx = e.clientX - r.left, my = e.clientY - r.top;
+    let best = null;
+    const consider = (label, us, vs, ts) => {
+      for (let i = 0; i < us.length; i++) {
+        const d = Math.hypot(u.valToPos(us[i], 'u') - mx, u.valToPos(vs[i], 'v') - my);
+        if (d < this.config_.hoverRadius_px && (!best || d < best.d)) best = { d, label, x: vs[i], y: -us[i], t: ts ? ts[i] : null };
+      }
+    };
+    for (const t of this.trials_) consider(`#${t.id}`, t.us, t.vs, t.ts);
+    consider('live', this.live_.xs, this.live_.ys, null);
+    if (!best) {
+      const x = u.posToVal(my, 'v'), y = -u.posToVal(mx, 'u');
+      this.setReadout_(`x ${fmt(x, 3)} m, y ${fmt(y, 3)} m`);
+      return;
+    }
+    this.setReadout_(`${best.label}${best.t !== null ? ` t ${fmt(best.t, 2)} s` : ''}: x ${fmt(best.x, 3)} m, y ${fmt(best.y, 3)} m`);
+  }
+
+  setReadout_(text) {
+    if (this.readout_) this.readout_.textContent = text;
+  }
+
+  // Equal metres per pixel on both axes, around all tracks and objects.
   range_(u, axis) {
     const b = this.bounds_;
     const w = Math.max(1, u.bbox?.width || this.container_.clientWidth);
@@ -133,16 +267,18 @@ export class TrackPlot {
 
   updateBounds_() {
     let umin = Infinity, umax = -Infinity, vmin = Infinity, vmax = -Infinity;
-    const add = (us, vs) => {
-      for (let i = 0; i < us.length; i++) {
-        if (us[i] < umin) umin = us[i];
-        if (us[i] > umax) umax = us[i];
-        if (vs[i] < vmin) vmin = vs[i];
-        if (vs[i] > vmax) vmax = vs[i];
-      }
+    const addPoint = (u, v) => {
+      if (u < umin) umin = u;
+      if (u > umax) umax = u;
+      if (v < vmin) vmin = v;
+      if (v > vmax) vmax = v;
     };
-    for (const t of this.trials_) add(t.us, t.vs);
-    add(this.live_.xs, this.live_.ys);
+    for (const t of this.trials_) for (let i = 0; i < t.us.length; i++) addPoint(t.us[i], t.vs[i]);
+    for (let i = 0; i < this.live_.xs.length; i++) addPoint(this.live_.xs[i], this.live_.ys[i]);
+    for (const o of this.objects_) {
+      addPoint(-o.y_m - o.radius_m, o.x_m - o.radius_m);
+      addPoint(-o.y_m + o.radius_m, o.x_m + o.radius_m);
+    }
     if (!Number.isFinite(umin)) {
       umin = -0.1; umax = 0.1; vmin = -0.1; vmax = 0.1;
     }
@@ -160,22 +296,43 @@ export class TrackPlot {
       .filter((t) => Array.isArray(t.com_track) && t.com_track.length > 1)
       .slice(0, this.config_.maxTrialsShown)
       .map((t) => {
-        const key = strategyKey(t);
         const heading = Number.isFinite(t.fall_heading_deg) ? ` → ${fmt(t.fall_heading_deg, 0)}°` : '';
         return {
-          label: `#${t.id} ${key}${heading}`,
-          color: strategyColor(key),
+          id: t.id,
+          label: `#${t.id} ${strategyText(t)}${heading}`,
+          style: trialStyle(t),
           us: t.com_track.map((r) => -r[2]),
           vs: t.com_track.map((r) => r[1]),
+          ts: t.com_track.map((r) => r[0]),
         };
       });
     this.updateBounds_();
     this.build_();
   }
 
-  // Live CoM ground point; cleared by clearLive().
-  addLive(com) {
+  // The replayed trial (bold, the others faded), or null.
+  setHighlight(id) {
+    if (this.highlight === id) return;
+    this.highlight = id;
+    this.build_();
+  }
+
+  // The live scene: objects [{name, x_m, y_m, radius_m, hit}] and the target heading (or null).
+  setScene(objects, target_deg) {
+    const key = JSON.stringify([objects, target_deg]);
+    if (key === this.sceneKey_) return;
+    this.sceneKey_ = key;
+    this.objects_ = objects;
+    this.target_deg = Number.isFinite(target_deg) ? target_deg : null;
+    this.updateBounds_();
+    this.build_();
+  }
+
+  // Live CoM ground point at sim time time_s; a time going back (a reset) starts a new track.
+  addLive(com, time_s) {
     if (!com) return;
+    if (Number.isFinite(time_s) && this.live_.t !== null && time_s < this.live_.t) this.clearLive();
+    if (Number.isFinite(time_s)) this.live_.t = time_s;
     const xs = this.live_.xs, ys = this.live_.ys;
     const n = xs.length;
     if (n && Math.hypot(xs[n - 1] + com[1], ys[n - 1] - com[0]) < 0.002) return;
@@ -194,6 +351,10 @@ export class TrackPlot {
     this.dirty_ = true;
   }
 
+  get livePoints() {
+    return this.live_.xs.length;
+  }
+
   // Redraws the live series if it changed (call at a low rate).
   flush() {
     if (!this.dirty_ || !this.plot_) return;
@@ -203,6 +364,13 @@ export class TrackPlot {
     this.plot_.setData(data);
   }
 
+  // Plot-canvas CSS position of a world point (for the browser tests).
+  screenOf(x_m, y_m) {
+    const u = this.plot_;
+    const r = u.over.getBoundingClientRect();
+    return { x: r.left + u.valToPos(-y_m, 'u'), y: r.top + u.valToPos(x_m, 'v') };
+  }
+
   resize_() {
     if (this.plot_) this.plot_.setSize(sizeOf(this.container_, 120, this.plot_));
   }
@@ -210,35 +378,60 @@ export class TrackPlot {
 
 // Lean angle (°, left axis) and CoM height (m, right axis) against time (s).
 export class TimePlot {
-  constructor(container, config = PlotConfig) {
+  constructor(container, elements = {}, config = PlotConfig) {
     this.config_ = { ...PlotConfig, ...config };
     this.container_ = container;
+    this.readout_ = elements.readout ?? null;
     this.t_ = [];
     this.lean_ = [];
     this.height_ = [];
     this.cursor_s = null;
     this.mode = 'live';
     this.dirty_ = false;
+    const minMax = (arr) => {
+      let lo = Infinity, hi = -Infinity;
+      for (const v of arr) if (v !== null) { if (v < lo) lo = v; if (v > hi) hi = v; }
+      return [lo, hi];
+    };
     const opts = {
       ...sizeOf(container, 100),
       title: 'Lean angle and CoM height',
-      scales: { x: { time: false }, deg: { auto: true }, m: { auto: true } },
+      legend: { show: false },
+      scales: {
+        x: { time: false },
+        deg: { range: () => paddedRange(...minMax(this.lean_), this.config_.minLeanSpan_deg) },
+        m: { range: () => paddedRange(...minMax(this.height_), this.config_.minHeightSpan_m) },
+      },
       axes: [
-        { label: 'time (s)', ...kAxisStyle, size: 28 },
-        { scale: 'deg', label: 'lean (°)', ...kAxisStyle, size: 40 },
-        { scale: 'm', label: 'CoM height (m)', side: 1, ...kAxisStyle, size: 44, grid: { show: false } },
+        { label: 'time (s)', values: (u, ticks) => tickLabels(ticks), ...kAxisStyle, size: 28 },
+        { scale: 'deg', label: 'lean (°) ——', stroke: '#d9480f', values: (u, ticks) => tickLabels(ticks), ...kAxisStyle, size: 40 },
+        { scale: 'm', label: 'CoM height (m) - - -', stroke: '#1971c2', side: 1, values: (u, ticks) => tickLabels(ticks), ...kAxisStyle, size: 48, grid: { show: false } },
       ],
       series: [
-        { label: 't (s)', value: (u, v) => (v === null ? '—' : v.toFixed(2)) },
-        { label: 'lean (°)', scale: 'deg', stroke: '#d9480f', width: 2, value: (u, v) => (v === null ? '—' : v.toFixed(1)) },
-        { label: 'CoM height (m)', scale: 'm', stroke: '#1971c2', width: 2, value: (u, v) => (v === null ? '—' : v.toFixed(3)) },
+        { label: 't (s)' },
+        { label: 'lean (°)', scale: 'deg', stroke: '#d9480f', width: 2 },
+        { label: 'CoM height (m)', scale: 'm', stroke: '#1971c2', width: 2, dash: [6, 4] },
       ],
-      hooks: { draw: [(u) => this.drawCursor_(u)] },
+      cursor: { y: false, points: { show: true } },
+      hooks: {
+        draw: [(u) => this.drawCursor_(u)],
+        setCursor: [(u) => this.hover_(u)],
+      },
     };
     this.plot_ = new uPlot(opts, [[], [], []], container);
     const fit = () => this.plot_.setSize(sizeOf(container, 100, this.plot_));
     requestAnimationFrame(fit);
     new ResizeObserver(fit).observe(container);
+  }
+
+  hover_(u) {
+    if (!this.readout_) return;
+    const i = u.cursor.idx;
+    if (i === null || i === undefined || i >= this.t_.length) {
+      this.readout_.textContent = 'hover the plot';
+      return;
+    }
+    this.readout_.textContent = `t ${fmt(this.t_[i], 2)} s · lean ${fmt(this.lean_[i], 1)}° · CoM height ${fmt(this.height_[i], 3)} m`;
   }
 
   drawCursor_(u) {
@@ -291,25 +484,21 @@ export class TimePlot {
       return;
     }
     this.mode = 'replay';
-    const track = trial.com_track ?? [];
     const leanByT = new Map();
-    for (const k of trial.track ?? []) if (Number.isFinite(k.t) && Number.isFinite(k.lean_deg)) leanByT.set(k.t, k.lean_deg);
-    const hasLean = leanByT.size > 0;
-    for (const r of track) {
+    for (const k of trial.track ?? []) if (Number.isFinite(k.lean_deg)) leanByT.set(k.t, k.lean_deg);
+    for (const r of trial.com_track ?? []) {
       this.t_.push(r[0]);
       this.height_.push(r[3]);
-      this.lean_.push(hasLean ? (leanByT.get(r[0]) ?? null) : null);
-    }
-    if (hasLean && this.lean_.every((v) => v === null)) {
-      // Samples on different times: plot lean on its own times merged in order.
-      const merged = [...track.map((r) => [r[0], null, r[3]]), ...[...leanByT].map(([t, l]) => [t, l, null])];
-      merged.sort((a, b) => a[0] - b[0]);
-      this.t_ = merged.map((m) => m[0]);
-      this.lean_ = merged.map((m) => m[1]);
-      this.height_ = merged.map((m) => m[2]);
+      this.lean_.push(leanByT.get(r[0]) ?? null);
     }
     this.dirty_ = true;
     this.flush();
+  }
+
+  // Tick labels of an axis as drawn (for the browser tests).
+  axisLabels(i) {
+    const a = this.plot_.axes[i];
+    return a?._values ? [...a._values] : [];
   }
 
   setCursor(t_s) {

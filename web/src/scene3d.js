@@ -1,4 +1,6 @@
-// The 3D scene: robot geoms from GET /api/v1/model, floor, grid, lights, shadows, orbit camera.
+// The 3D scene: robot geoms from GET /api/v1/model, floor, grid, labelled world axes, the robot's
+// left/right feet marked, lights, shadows, an orbit camera (perspective) and an orthographic top
+// view; a scale bar in metres.
 //
 // Reads: the model (bodies, geoms in the BODY frame), body poses in the WORLD frame (from the
 //   stream or a replay), both z-up; see frames.js.
@@ -18,7 +20,56 @@ export const SceneConfig = {
   floorColor: '#dfe4e8',
   cameraStart_m: [1.1, -0.9, 0.65],  // world frame, looking at the robot
   targetStart_m: [0.05, 0.0, 0.25],
+  topHalfHeight_m: 0.6,    // orthographic top view: half the visible height at zoom 1
+  axisLength_m: 0.25,
+  scaleBarTarget_px: 90,   // the scale bar is the nice length closest to this
+  footLabelOffset_m: 0.07, // L/R labels beside the feet, outward
+  stillEpsilon: 1e-5,      // pose change (m, quaternion units) below which nothing is redrawn
+  idleRedraw_ms: 400,      // a redraw at least this often
 };
+
+// Text as a sprite that always faces the camera, about height_m tall.
+function textSprite(text, color, height_m = 0.035) {
+  const c = document.createElement('canvas');
+  const ctx = c.getContext('2d');
+  const font = 'bold 48px system-ui, sans-serif';
+  ctx.font = font;
+  const w = Math.ceil(ctx.measureText(text).width) + 16;
+  c.width = w;
+  c.height = 64;
+  ctx.font = font;
+  ctx.fillStyle = 'rgba(255,255,255,0.85)';
+  ctx.fillRect(0, 0, w, 64);
+  ctx.fillStyle = color;
+  ctx.textBaseline = 'middle';
+  ctx.fillText(text, 8, 34);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, transparent: true }));
+  sprite.scale.set((height_m * w) / 64, height_m, 1);
+  sprite.renderOrder = 30;
+  sprite.raycast = () => {};  // labels are not picked
+  sprite.userData.label = text;
+  return sprite;
+}
+
+function disposeTree(obj) {
+  obj.traverse((o) => {
+    o.geometry?.dispose();
+    for (const m of [o.material, o.userData?.solidMaterial, o.userData?.ghostMaterial]) {
+      if (!m) continue;
+      m.map?.dispose();
+      m.dispose();
+    }
+  });
+}
+
+// 1, 2, 5 × 10^k closest to x.
+function niceLength(x) {
+  const e = 10 ** Math.floor(Math.log10(x));
+  const f = x / e;
+  return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * e;
+}
 
 const kNumSegments = 24;
 
@@ -79,12 +130,16 @@ export class Scene3D {
     this.root.rotation.x = -Math.PI / 2;
     this.scene.add(this.root);
 
-    this.camera = new THREE.PerspectiveCamera(45, 1, 0.02, 100);
+    this.perspective_ = new THREE.PerspectiveCamera(45, 1, 0.02, 100);
+    const h = this.config_.topHalfHeight_m;
+    this.ortho_ = new THREE.OrthographicCamera(-h, h, h, -h, 0.01, 50);
+    this.camera = this.perspective_;
     this.camera.position.copy(this.toThree_(this.config_.cameraStart_m));
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.target.copy(this.toThree_(this.config_.targetStart_m));
     this.controls.enableDamping = true;
     this.controls.update();
+    this.needsRender_ = true;
     this.follow = true;
     this.lastFollowPoint_ = null;
 
@@ -98,8 +153,11 @@ export class Scene3D {
     this.worldMeshes = [];
     this.pickPlane_ = new THREE.Plane(new THREE.Vector3(0, 1, 0), 0);  // three.js y-up floor
     this.raycaster_ = new THREE.Raycaster();
-    this.ghostMaterial_ = null;
     this.ghost = false;  // robot drawn translucent (replay without body frames)
+    this.view = 'iso';
+    this.footLabels = [];
+    this.needsRender_ = true;
+    this.lastRender_ms_ = 0;
     this.onResize_();
     new ResizeObserver(() => this.onResize_()).observe(canvas.parentElement);
   }
@@ -133,23 +191,54 @@ export class Scene3D {
     major.position.y = 0.001;
     this.scene.add(minor, major);
     // World axes at the origin: x red (forward), y green (left).
+    // Labelled: colour is not the only cue.
     const axes = new THREE.Group();
-    const mk = (dir, color) => {
-      const a = new THREE.ArrowHelper(new THREE.Vector3(...dir), new THREE.Vector3(0, 0, 0.002), 0.25, color, 0.05, 0.03);
+    axes.name = 'WorldAxes';
+    const L = this.config_.axisLength_m;
+    const mk = (dir, color, label) => {
+      const a = new THREE.ArrowHelper(new THREE.Vector3(...dir), new THREE.Vector3(0, 0, 0.002), L, color, 0.05, 0.03);
       axes.add(a);
+      const t = textSprite(label, `#${new THREE.Color(color).getHexString()}`);
+      t.position.set(dir[0] * (L + 0.06), dir[1] * (L + 0.06), 0.02);
+      axes.add(t);
     };
-    mk([1, 0, 0], 0xd04040);
-    mk([0, 1, 0], 0x40a040);
+    mk([1, 0, 0], 0xd04040, 'x forward');
+    mk([0, 1, 0], 0x40a040, 'y left');
     this.root.add(axes);
+    this.axes = axes;
   }
 
   onResize_() {
+    this.needsRender_ = true;
     const parent = this.canvas.parentElement;
     const w = Math.max(1, parent.clientWidth);
     const h = Math.max(1, parent.clientHeight);
     this.renderer.setSize(w, h, false);
-    this.camera.aspect = w / h;
-    this.camera.updateProjectionMatrix();
+    this.perspective_.aspect = w / h;
+    this.perspective_.updateProjectionMatrix();
+    const hh = this.config_.topHalfHeight_m;
+    Object.assign(this.ortho_, { left: (-hh * w) / h, right: (hh * w) / h, top: hh, bottom: -hh });
+    this.ortho_.updateProjectionMatrix();
+  }
+
+  // Metres per CSS pixel at the orbit target (exact in the orthographic top view).
+  metresPerPixel() {
+    const h = Math.max(1, this.canvas.getBoundingClientRect().height);
+    if (this.camera.isOrthographicCamera) return (this.ortho_.top - this.ortho_.bottom) / this.ortho_.zoom / h;
+    const d = this.camera.position.distanceTo(this.controls.target);
+    return (2 * d * Math.tan((this.perspective_.fov * Math.PI) / 360)) / h;
+  }
+
+  // A scale bar: {length_m, px} of a nice length near scaleBarTarget_px.
+  scaleBar() {
+    const mpp = this.metresPerPixel();
+    const length_m = niceLength(mpp * this.config_.scaleBarTarget_px);
+    return { length_m, px: length_m / mpp, exact: !!this.camera.isOrthographicCamera };
+  }
+
+  // GPU resources alive (three.js counts), for the browser tests.
+  memory() {
+    return { ...this.renderer.info.memory };
   }
 
   // Builds the robot and the floor from GET /api/v1/model; replaces a previous build.
@@ -163,8 +252,16 @@ export class Scene3D {
       : g.type === 'cylinder' && objects.some((o) =>
         Math.abs((g.pos?.[0] ?? 0) - o.x_m) < 2e-3 && Math.abs((g.pos?.[1] ?? 0) - o.y_m) < 2e-3 &&
         Math.abs((g.size?.[0] ?? 0) - o.radius_m) < 2e-3));
-    for (const g of this.bodyGroups.values()) g.removeFromParent();
-    for (const m of this.worldMeshes) m.removeFromParent();
+    // Free the previous build's GPU buffers (geometries, materials, ghost copies).
+    for (const g of this.bodyGroups.values()) {
+      disposeTree(g);
+      g.removeFromParent();
+    }
+    for (const m of this.worldMeshes) {
+      disposeTree(m);
+      m.removeFromParent();
+    }
+    this.footLabels = [];
     this.bodyGroups.clear();
     this.worldMeshes = [];
     const worldBodies = new Set(['world']);
@@ -214,6 +311,24 @@ export class Scene3D {
       this.bodyGroup_(geom.body).add(mesh);
     }
     this.unsupportedGeoms = unsupported;
+    this.addFootLabels_();
+    this.needsRender_ = true;
+  }
+
+  // "L" and "R" beside the robot's feet: which side is its left in any view.
+  addFootLabels_() {
+    const names = [...this.bodyGroups.keys()];
+    const foot = (side) => names.find((n) => new RegExp(`^${side}.*(ankle|foot|sole)`, 'i').test(n)) ??
+      names.find((n) => new RegExp(`^${side === 'l' ? 'L' : 'R'}[A-Z].*Ankle`).test(n));
+    for (const [side, text, sign] of [['l', 'L', 1], ['r', 'R', -1]]) {
+      const name = foot(side);
+      if (!name) continue;
+      const t = textSprite(text, side === 'l' ? '#2b8a3e' : '#c92a2a', 0.04);
+      t.position.set(0.0, sign * this.config_.footLabelOffset_m, 0.0);
+      t.userData.side = text;
+      this.bodyGroups.get(name).add(t);
+      this.footLabels.push(t);
+    }
   }
 
   bodyGroup_(name) {
@@ -230,17 +345,29 @@ export class Scene3D {
 
   // Poses bodies from [{name, pos, quat (w,x,y,z)}] in the world frame.
   setBodyPoses(bodies) {
+    const eps = this.config_.stillEpsilon;
     for (const b of bodies) {
       const g = this.bodyGroups.get(b.name);
       if (!g) continue;
-      g.position.set(b.pos[0], b.pos[1], b.pos[2]);
-      g.quaternion.set(b.quat[1], b.quat[2], b.quat[3], b.quat[0]);
+      const p = g.position, q = g.quaternion;
+      if (!this.needsRender_ && (Math.abs(p.x - b.pos[0]) > eps || Math.abs(p.y - b.pos[1]) > eps || Math.abs(p.z - b.pos[2]) > eps ||
+        Math.abs(q.w - b.quat[0]) > eps || Math.abs(q.x - b.quat[1]) > eps || Math.abs(q.y - b.quat[2]) > eps || Math.abs(q.z - b.quat[3]) > eps)) {
+        this.needsRender_ = true;
+      }
+      p.set(b.pos[0], b.pos[1], b.pos[2]);
+      q.set(b.quat[1], b.quat[2], b.quat[3], b.quat[0]);
     }
+  }
+
+  // Something drawn changed (overlays, objects, visibility): render the next frame.
+  markDirty() {
+    this.needsRender_ = true;
   }
 
   // Draws the robot translucent (replay without body frames) or solid.
   setRobotGhost(ghost) {
     this.ghost = ghost;
+    this.needsRender_ = true;
     this.robot.traverse((o) => {
       if (!o.isMesh) return;
       if (ghost) {
@@ -281,7 +408,21 @@ export class Scene3D {
     this.lastFollowPoint_ = now;
   }
 
+  // Perspective or the orthographic camera (the top view); OrbitControls follows the camera.
+  useCamera_(ortho) {
+    const cam = ortho ? this.ortho_ : this.perspective_;
+    if (this.camera !== cam) {
+      this.camera = cam;
+      this.controls.object = cam;
+      if (ortho) this.ortho_.zoom = 1;
+      cam.updateProjectionMatrix();
+    }
+    this.controls.enableRotate = !ortho;
+  }
+
   resetCamera() {
+    this.useCamera_(false);
+    this.view = 'iso';
     const c = this.bodyPosition(this.config_.followRootBody) ?? [0, 0, 0];
     const s = this.config_.cameraStart_m;
     const t = this.config_.targetStart_m;
@@ -289,29 +430,35 @@ export class Scene3D {
     this.controls.target.copy(this.toThree_([c[0] + t[0], c[1] + t[1], t[2]]));
     this.lastFollowPoint_ = null;
     this.controls.update();
+    this.needsRender_ = true;
   }
 
   setView(name) {
     const c = this.bodyPosition(this.config_.followRootBody) ?? [0, 0, 0];
     const views = {
-      top: [-0.01, 0, 2.2],  // from slightly behind: robot forward = screen up, its right = screen right
+      top: [-0.0005, 0, 3.0],  // orthographic, from (almost exactly) above: forward = screen up, right = screen right
       front: [1.6, 0, 0.4],
       side: [0, -1.6, 0.4],
       iso: this.config_.cameraStart_m,
     };
     const v = views[name] ?? views.iso;
+    this.view = views[name] ? name : 'iso';
+    this.useCamera_(this.view === 'top');
     this.camera.position.copy(this.toThree_([c[0] + v[0], c[1] + v[1], v[2]]));
     this.controls.target.copy(this.toThree_([c[0], c[1], name === 'top' ? 0 : 0.3]));
     this.lastFollowPoint_ = null;
     this.controls.update();
+    this.needsRender_ = true;
   }
 
   // Puts the camera at p_W looking at target_W (world frame).
   lookAt(p_W, target_W) {
+    this.useCamera_(false);
     this.camera.position.copy(this.toThree_(p_W));
     this.controls.target.copy(this.toThree_(target_W));
     this.lastFollowPoint_ = null;
     this.controls.update();
+    this.needsRender_ = true;
   }
 
   // Normalised device coordinates of a pointer event.
@@ -351,8 +498,13 @@ export class Scene3D {
     return { x: r.left + ((v.x + 1) / 2) * r.width, y: r.top + ((1 - v.y) / 2) * r.height };
   }
 
-  render() {
-    this.controls.update();
+  // Renders when something changed (camera, poses, markDirty) or every idleRedraw_ms: a still
+  // robot costs almost nothing (software WebGL on a small machine stays responsive).
+  render(now_ms = performance.now()) {
+    const moved = this.controls.update();
+    if (!moved && !this.needsRender_ && now_ms - this.lastRender_ms_ < this.config_.idleRedraw_ms) return;
+    this.needsRender_ = false;
+    this.lastRender_ms_ = now_ms;
     // Keep the shadow camera around the orbit target.
     this.sun.target.position.copy(this.controls.target);
     this.sun.position.copy(this.controls.target).add(this.sunOffset_);

@@ -1,7 +1,7 @@
 // Trials: the list of recent results (live and API), replay of one in 3D with a time scrubber,
 // downloads as JSON or CSV.
 //
-// Reads: GET /api/v1/trials (array, or {"trials": [...]}, most recent first), GET
+// Reads: GET /api/v1/trials ({"trials": [...]}, most recent first), GET
 //   /api/v1/trials/{id} (trial result: com_track [[t, x, y, z], ...]; optional `track`
 //   [{t, cop, capture_point, support_polygon, lean_deg, ...}] and `frames`
 //   [{t, bodies: [{name, pos, quat}]}]).
@@ -11,15 +11,17 @@
 
 import { httpJson } from './connection.js';
 import { fmt, fmtHeading } from './frames.js';
-import { strategyKey, strategyColor } from './plots.js';
+import { trialStyle, styleSwatchSvg } from './plots.js';
+import { trialRecord, kTableColumns, kRecordFields, recordsToCsv, strategyText, csvCell } from './trial_fields.js';
 
 export const TrialsConfig = {
   maxListed: 50,
   maxDetailsCached: 60,
+  maxPlotted: 8,
   scrubSteps: 1000,
+  frameStep_s: 1 / 30,   // one replay frame: what ← / → move the scrubber by
 };
 
-const sampleTime = (k) => k?.t ?? k?.t_s ?? k?.time_s;
 
 // Index i with a[i].t <= t < a[i+1].t (binary search on a sorted time key).
 function bracket(n, timeAt, t) {
@@ -63,13 +65,15 @@ export function interpolateBodies(b0, b1, f) {
 }
 
 // CSV of a trial: one row per com_track sample, plus per-sample track fields when present.
+// The first two lines are the trial's record (the table's fields: push, pose, strategy, target,
+// outcome) as `# field,...` / `# value,...`.
 export function trialToCsv(trial) {
   const lines = [];
-  lines.push(`# safefall trial ${trial.id} (${trial.source ?? ''}): fell=${trial.fell}, fall_heading_deg=${trial.fall_heading_deg}, ` +
-    `predicted_heading_deg=${trial.predicted_heading_deg}, support_action_used=${trial.support_action_used}, ` +
-    `inertia_shaping=${trial.inertia_shaping}, time_to_fall_s=${trial.time_to_fall_s}, objects_hit=${(trial.objects_hit ?? []).join(' ')}`);
+  const rec = trialRecord(trial);
+  lines.push(`# ${kRecordFields.join(',')}`);
+  lines.push(`# ${kRecordFields.map((k) => csvCell(rec[k])).join(',')}`);
   const track = Array.isArray(trial.track) ? trial.track : [];
-  const byT = new Map(track.map((k) => [sampleTime(k), k]));
+  const byT = new Map(track.map((k) => [k.t, k]));
   const extra = track.length > 0;
   lines.push(['t_s', 'com_x_m', 'com_y_m', 'com_z_m', ...(extra ? ['cop_x_m', 'cop_y_m', 'capture_x_m', 'capture_y_m', 'lean_deg'] : [])].join(','));
   for (const r of trial.com_track ?? []) {
@@ -103,8 +107,28 @@ export class Trials {
     this.details_ = new Map();
     this.replay = null;  // {trial, t0, t1, t, playing, speed}
     this.$ = (id) => document.getElementById(id);
-    this.tbody_ = this.$('trials-table').querySelector('tbody');
+    this.table_ = this.$('trials-table');
+    this.tbody_ = this.table_.querySelector('tbody');
+    const head = this.table_.querySelector('thead tr');
+    head.textContent = '';
+    for (const c of kTableColumns) {
+      const th = document.createElement('th');
+      th.textContent = c.head;
+      th.title = c.title;
+      th.dataset.col = c.key;
+      head.appendChild(th);
+    }
     this.bind_();
+  }
+
+  // Keeps a result the page already holds (the reply of a headless trial): no second download.
+  remember(result) {
+    if (result?.id !== undefined) this.details_.set(result.id, result);
+  }
+
+  // The listed trials as flat records (the table's and the export's fields).
+  records() {
+    return this.list.map(trialRecord);
   }
 
   bind_() {
@@ -129,6 +153,42 @@ export class Trials {
       if (t) download(`safefall_trial_${t.id}.csv`, trialToCsv(t), 'text/csv');
     });
     this.$('replay-exit').addEventListener('click', () => this.stopReplay());
+    this.$('trials-json').addEventListener('click', () => {
+      download('safefall_trials.json', JSON.stringify(this.records(), null, 1), 'application/json');
+    });
+    this.$('trials-csv').addEventListener('click', () => download('safefall_trials.csv', recordsToCsv(this.records()), 'text/csv'));
+    // The scrubber's own arrow keys would move it by 1/1000 of the trial: one frame instead.
+    this.$('replay-scrub').addEventListener('keydown', (e) => {
+      if (this.replayKey(e)) e.preventDefault();
+    });
+  }
+
+  // Replay keys (while a replay is shown): space play/pause, ← / → one frame (Shift: ten),
+  // Home / End, Esc back to live. Returns true if the key was used.
+  replayKey(e) {
+    const r = this.replay;
+    if (!r) return false;
+    const n = e.shiftKey ? 10 : 1;
+    if (e.key === ' ') this.togglePlay();
+    else if (e.key === 'ArrowRight') this.stepFrames(n);
+    else if (e.key === 'ArrowLeft') this.stepFrames(-n);
+    else if (e.key === 'Home') this.pauseAt_(r.t0);
+    else if (e.key === 'End') this.pauseAt_(r.t1);
+    else if (e.key === 'Escape') this.stopReplay();
+    else return false;
+    return true;
+  }
+
+  stepFrames(n) {
+    const r = this.replay;
+    if (!r) return;
+    this.pauseAt_(r.t + n * this.config_.frameStep_s);
+  }
+
+  pauseAt_(t_s) {
+    this.replay.playing = false;
+    this.$('replay-play').textContent = 'Play';
+    this.seek(t_s);
   }
 
   // Drops cached trials and any replay (after a server restart trial ids are reused).
@@ -151,15 +211,14 @@ export class Trials {
   async refresh() {
     let list;
     try {
-      const r = await httpJson('GET', '/api/v1/trials');
-      list = Array.isArray(r) ? r : (r?.trials ?? []);
+      list = (await httpJson('GET', '/api/v1/trials')).trials;
     } catch (e) {
       this.hooks_.toast?.(`Could not load trials: ${e.message}`);
       return null;
     }
     list = list.slice(0, this.config_.maxListed);
     const withDetails = [];
-    for (const t of list.slice(0, 8)) {
+    for (const t of list.slice(0, this.config_.maxPlotted)) {
       try {
         withDetails.push(Array.isArray(t.com_track) ? t : await this.detail(t.id));
       } catch {
@@ -178,23 +237,17 @@ export class Trials {
       const tr = document.createElement('tr');
       tr.dataset.id = String(t.id);
       if (this.replay && this.replay.trial.id === t.id) tr.classList.add('selected');
-      const key = strategyKey(t);
-      const hit = (t.objects_hit ?? []).length ? t.objects_hit.join(', ') : 'none';
-      const cells = [
-        `${t.id}`,
-        t.source ?? '',
-        `<span class="swatch" style="background:${strategyColor(key)}"></span>${key}`,
-        t.fell === undefined ? '—' : (t.fell ? 'fell' : 'stood'),
-        fmt(t.fall_heading_deg, 1),
-        fmt(t.predicted_heading_deg, 1),
-        `${fmt(t.time_to_fall_s, 2)}${Number.isFinite(t.predicted_time_to_fall_s) ? ` / ${fmt(t.predicted_time_to_fall_s, 2)}` : ''}`,
-        hit,
-      ];
-      tr.innerHTML = cells.map((c, i) => (i === 2 ? `<td>${c}</td>` : `<td></td>`)).join('');
-      cells.forEach((c, i) => {
-        if (i !== 2) tr.children[i].textContent = c;
-      });
-      tr.title = `Trial ${t.id}: fall heading ${fmtHeading(t.fall_heading_deg)}; click to replay`;
+      const rec = trialRecord(t);
+      for (const c of kTableColumns) {
+        const td = document.createElement('td');
+        td.dataset.col = c.key;
+        const text = c.text(rec);
+        td.textContent = text;
+        td.title = text;
+        if (c.key === 'id') td.insertAdjacentHTML('afterbegin', styleSwatchSvg(trialStyle(t)));
+        tr.appendChild(td);
+      }
+      tr.title = `Trial ${t.id}: ${strategyText(t)}, fall heading ${fmtHeading(t.fall_heading_deg)}; click to replay`;
       tr.addEventListener('click', () => this.startReplay(t.id));
       this.tbody_.appendChild(tr);
     }
@@ -210,7 +263,7 @@ export class Trials {
     }
     const track = trial.com_track ?? [];
     const frames = Array.isArray(trial.frames) ? trial.frames.filter((f) => Array.isArray(f.bodies)) : [];
-    const times = [...track.map((r) => r[0]), ...frames.map((f) => sampleTime(f))].filter(Number.isFinite);
+    const times = [...track.map((r) => r[0]), ...frames.map((f) => f.t)].filter(Number.isFinite);
     if (!times.length) {
       this.hooks_.toast?.(`Trial ${id} has no track to replay`);
       return;
@@ -224,7 +277,7 @@ export class Trials {
     const ttf = Number.isFinite(trial.time_to_fall_s)
       ? `, time to fall ${fmt(trial.time_to_fall_s, 2, 's')}${Number.isFinite(trial.predicted_time_to_fall_s) ? ` (predicted ${fmt(trial.predicted_time_to_fall_s, 2, 's')})` : ''}`
       : '';
-    this.$('replay-title').textContent = `Trial #${trial.id} — ${strategyKey(trial)}, fall ${fmtHeading(trial.fall_heading_deg)}${ttf} — ${robot}`;
+    this.$('replay-title').textContent = `Trial #${trial.id} — ${strategyText(trial)}, fall ${fmtHeading(trial.fall_heading_deg)}${ttf} — ${robot}`;
     this.renderTable_();
     this.hooks_.onReplayStart?.(this.replay);
     this.seek(t0);
@@ -278,7 +331,7 @@ export class Trials {
     }
     const track = Array.isArray(r.trial.track) ? r.trial.track : [];
     if (track.length) {
-      const k = track[bracket(track.length, (q) => sampleTime(track[q]), r.t)];
+      const k = track[bracket(track.length, (q) => track[q].t, r.t)];
       sample.cop = k.cop ?? null;
       sample.capture_point = k.capture_point ?? null;
       sample.support_polygon = k.support_polygon ?? null;
@@ -286,10 +339,10 @@ export class Trials {
     }
     if (r.frames.length) {
       const fr = r.frames;
-      const i = bracket(fr.length, (q) => sampleTime(fr[q]), r.t);
+      const i = bracket(fr.length, (q) => fr[q].t, r.t);
       const j = Math.min(i + 1, fr.length - 1);
-      const span = sampleTime(fr[j]) - sampleTime(fr[i]);
-      const f = span > 0 ? Math.max(0, Math.min(1, (r.t - sampleTime(fr[i])) / span)) : 0;
+      const span = fr[j].t - fr[i].t;
+      const f = span > 0 ? Math.max(0, Math.min(1, (r.t - fr[i].t) / span)) : 0;
       sample.bodies = interpolateBodies(fr[i].bodies, fr[j].bodies, f);
     }
     if (moveSlider) {

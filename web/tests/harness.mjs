@@ -105,6 +105,9 @@ export function launchBrowser() {
 // Returns {page, consoleErrors} (consoleErrors: console 'error' messages and page errors).
 export async function openViewer(browser, server, { width = 1280, height = 800, acceptDownloads = false } = {}) {
   const context = await browser.newContext({ viewport: { width, height }, acceptDownloads });
+  // Software WebGL on a shared 2-core machine can take seconds per frame under load: generous
+  // waits for the page's controls (a real failure still fails, only later).
+  context.setDefaultTimeout(90000);
   const page = await context.newPage();
   const consoleErrors = [];
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });

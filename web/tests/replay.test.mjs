@@ -108,8 +108,9 @@ test('replay scrubber moves the track marker and the robot, play/pause/speed, do
   assert.equal(parsed.com_track.length, trial.com_track.length);
   const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#replay-csv')]);
   const lines = fs.readFileSync(await csv.path(), 'utf8').trim().split('\n');
-  assert.match(lines[1], /^t_s,com_x_m,com_y_m,com_z_m/);
-  assert.equal(lines.length, 2 + trial.com_track.length);
+  assert.match(lines[0], /^# id,source,pose,/);  // the trial's record first (docs/viewer.md)
+  assert.match(lines[2], /^t_s,com_x_m,com_y_m,com_z_m/);
+  assert.equal(lines.length, 3 + trial.com_track.length);
 
   // "Run headless trial" runs the panel's push on the server; the result joins the list.
   const before = await page.evaluate(() => window.safefall.trialIds());

@@ -54,15 +54,16 @@ test('narrow window: no horizontal scrolling, controls reachable', { timeout: 12
   await context.close();
 });
 
-test('click the floor places an object, dragging moves it (objects op)', { timeout: 120000 }, async () => {
+test('in place mode a click on the floor places an object, dragging moves it (objects op)', { timeout: 120000 }, async () => {
   const { page, context, consoleErrors } = await openViewer(browser, server);
   await api(server, 'PUT', '/api/v1/objects', { objects: [] });
   await until(() => page.evaluate(() => document.getElementById('object-list').textContent.includes('No objects')),
     { what: 'empty object list in the page' });
   await page.click('#view-buttons [data-view=top]');
   await page.uncheck('#follow');
+  await page.check('#place-objects');
   await page.waitForTimeout(400);
-  // Top view: the screen's up is +x. Click 60 px above the robot: in front of it.
+  // Top view: the screen's up is +x. Click 110 px above the robot: in front of it.
   const box = await page.locator('#scene').boundingBox();
   const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
   await page.mouse.click(cx, cy - 110);
