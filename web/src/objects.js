@@ -24,6 +24,7 @@ export class ObjectLayer {
     this.meshes_ = new Map();
     this.listeners_ = [];
     this.undo_ = [];  // lists before each change made here, most recent last
+    this.queue_ = Promise.resolve();
   }
 
   get canUndo() {
@@ -83,39 +84,50 @@ export class ObjectLayer {
     }
   }
 
-  // Sends a new list to the server; resolves with the list the server holds. The list before
-  // goes on the undo stack (not when undoing).
-  async send_(objects, undoable = true) {
-    const before = this.objects.map((o) => ({ ...o }));
-    const result = await this.connection_.request('objects', { objects });
-    if (undoable) this.undo_.push(before);
-    if (this.undo_.length > 50) this.undo_.shift();
-    this.set(result?.objects ?? objects);
-    return this.objects;
+  // Sends a new list to the server; resolves with the list the server holds. Changes run one at a
+  // time, in order; the list before each goes on the undo stack (not when undoing).
+  send_(objects, undoable = true) {
+    const run = async () => {
+      const before = this.objects.map((o) => ({ ...o }));
+      const list = typeof objects === 'function' ? objects(this.objects) : objects;
+      const result = await this.connection_.request('objects', { objects: list });
+      if (undoable) this.undo_.push(before);
+      if (this.undo_.length > 50) this.undo_.shift();
+      this.set(result?.objects ?? list);
+      return this.objects;
+    };
+    const p = this.queue_.then(run, run);
+    this.queue_ = p.catch(() => {});
+    return p;
   }
 
   // Restores the list before the last change made here.
-  async undo() {
-    const prev = this.undo_.pop();
-    if (!prev) return this.objects;
-    try {
-      return await this.send_(prev, false);
-    } catch (e) {
-      this.undo_.push(prev);
+  undo() {
+    return this.send_(() => {
+      const prev = this.undo_.pop();
+      if (!prev) throw new Error('nothing to undo');
+      this.undone_ = prev;
+      return prev;
+    }, false).catch((e) => {
+      if (this.undone_) this.undo_.push(this.undone_);
+      this.undone_ = null;
       throw e;
-    }
+    }).then((r) => {
+      this.undone_ = null;
+      return r;
+    });
   }
 
   add(x_m, y_m, radius_m = this.config_.newRadius_m, height_m = this.config_.newHeight_m) {
-    return this.send_([...this.objects, { name: this.uniqueName_(), x_m, y_m, radius_m, height_m }]);
+    return this.send_((list) => [...list, { name: this.uniqueName_(), x_m, y_m, radius_m, height_m }]);
   }
 
   move(name, x_m, y_m) {
-    return this.send_(this.objects.map((o) => (o.name === name ? { ...o, x_m, y_m } : o)));
+    return this.send_((list) => list.map((o) => (o.name === name ? { ...o, x_m, y_m } : o)));
   }
 
   remove(name) {
-    return this.send_(this.objects.filter((o) => o.name !== name));
+    return this.send_((list) => list.filter((o) => o.name !== name));
   }
 
   clear() {

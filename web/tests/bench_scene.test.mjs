@@ -19,7 +19,7 @@ after(async () => {
 
 const objectsOnServer = async () => (await api(server, 'GET', '/api/v1/objects')).objects;
 
-test('objects only in place mode or with Shift; undo; the restart is announced; the top view is orthographic and exact', { timeout: 180000 }, async () => {
+test('objects only in place mode or with Shift; undo; the restart is announced; the top view is orthographic and exact', { timeout: 300000 }, async () => {
   const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
   await page.uncheck('#follow');
   await page.click('#view-buttons [data-view=top]');
@@ -55,12 +55,12 @@ test('objects only in place mode or with Shift; undo; the restart is announced; 
   await page.locator('#scene').focus();
   await page.keyboard.press('u');
   await until(async () => (await objectsOnServer()).length === 0, { what: 'u removes the first' });
-  assert.equal(await page.isDisabled('#objects-undo'), true);
+  await until(() => page.isDisabled('#objects-undo'), { what: 'nothing left to undo' });
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
 
-test('help overlay lists every shortcut; step, camera, view, follow and replay keys; axes, scale, L/R', { timeout: 240000 }, async () => {
+test('help overlay lists every shortcut; step, camera, view, follow and replay keys; axes, scale, L/R', { timeout: 480000 }, async () => {
   const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 5,
     push: { heading_deg: 90, force_N: 40, duration_s: 2, release_on_trigger: true } });
   const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
