@@ -55,7 +55,10 @@ app.clearLive = () => {
 
 app.trials = new Trials({
   toast: (m) => app.ui.toast(m),
-  onList: (detailed) => app.trackPlot.setTrials(detailed),
+  onList: (detailed) => {
+    app.trackPlot.setTrials(detailed);
+    if (detailed.length) $('first-hint').classList.add('hidden');  // the user knows how to push
+  },
   onReplayStart: (r) => {
     $('replay-badge').classList.remove('hidden');
     app.scene.setRobotGhost(r.frames.length === 0);

@@ -128,8 +128,12 @@ export class PushPanel {
   renderButton() {
     const p = this.plan();
     const label = p.kind === 'plain' ? 'Push' : 'Reset and push';
+    const note = p.kind === 'plain' ? '' : `${p.why}: Push resets it to ${p.pose} first.`;
+    if (label === this.label_ && note === this.note_) return;  // no DOM write (and repaint) every tick
+    this.label_ = label;
+    this.note_ = note;
     for (const id of ['push-btn', 'fab-push']) $(id).textContent = label;
-    $('push-note').textContent = p.kind === 'plain' ? '' : `${p.why}: Push resets it to ${p.pose} first.`;
+    $('push-note').textContent = note;
   }
 
   async push(heading_deg) {

@@ -19,6 +19,9 @@ after(async () => {
 const area = (b) => (b ? b.width * b.height : 0);
 
 test('1024×700: overlays cover little of the 3D view and fold; one scroll area for the trials; backend badge', { timeout: 120000 }, async () => {
+  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6,
+    push: { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true },
+    controller: { support_action: 'auto', inertia_shaping: true, target_heading_deg: 45, enabled: true } });
   const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1024, height: 700 });
   assert.equal(await page.textContent('#backend-badge'), `backend: ${(await api(server, 'GET', '/api/v1/health')).backend}`);
   const view = await page.locator('#viewport').boundingBox();
@@ -42,6 +45,13 @@ test('1024×700: overlays cover little of the 3D view and fold; one scroll area 
     return n;
   });
   assert.equal(scrollers, 1, `the trial list sits in ${scrollers} nested scroll areas`);
+  // Every column of a trial row is readable without scrolling sideways.
+  await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'trial listed' });
+  const wrap = await page.locator('#trials-panel .table-wrap').boundingBox();
+  for (const col of ['push', 'strategy', 't_fall', 'hit']) {
+    const cell = await page.locator(`#trials-table tr[data-id="${trial.id}"] td[data-col=${col}]`).boundingBox();
+    assert.ok(cell.x + cell.width <= wrap.x + wrap.width + 1, `${col} cut off at 1024 px: ends at ${cell.x + cell.width}, table at ${wrap.x + wrap.width}`);
+  }
   const trials = await page.locator('#trials-panel').boundingBox();
   assert.ok(trials.y + trials.height <= 700 + 1 && trials.width > 380, `trials panel ${JSON.stringify(trials)}`);
   await screenshot(page, 'layout_1024x700');
