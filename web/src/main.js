@@ -84,7 +84,7 @@ app.trials = new Trials({
       },
       push: null,
     }, (n) => app.scene.bodyPosition(n));
-    app.overlays.setCandidates(r.trial.candidates ?? [], r.track[0]?.slice(1, 3));
+    app.overlays.setCandidates(r.trial.plan_candidates ?? [], r.track[0]?.slice(1, 3));
     app.timePlot.setCursor(sample.t);
     if (sample.com) app.scene.followPoint(sample.com);
   },

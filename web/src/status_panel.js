@@ -2,7 +2,7 @@
 // the push acting, auto's candidates (why it chose what it chose), the last fall against its
 // target, and the recent events.
 //
-// Reads: snapshots (controller status; controller.candidates [{action, predicted_heading_deg,
+// Reads: snapshots (controller status; controller.candidates, a replayed trial's plan_candidates: [{action, predicted_heading_deg,
 //   clearance_m, chosen}] once the server reports them), trial results, events.
 // Writes: #status-panel, #auto-candidates, #last-fall, #event-log, #sim-clock.
 
@@ -25,7 +25,7 @@ export class StatusPanel {
   // The candidates to show: the live controller's, or the replayed trial's.
   candidates_() {
     const r = this.app_.trials.replay;
-    if (r) return r.trial.candidates ?? [];
+    if (r) return r.trial.plan_candidates ?? [];
     return this.app_.live.latest?.controller?.candidates ?? [];
   }
 

@@ -113,24 +113,24 @@ test('auto explained: the candidates it weighed, the chosen one highlighted, as 
   await api(server, 'PUT', '/api/v1/objects', { objects: [kVase] });
   const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6, objects: [kVase], push: kPush,
     controller: { support_action: 'auto', inertia_shaping: false, target_heading_deg: null, enabled: true } });
-  if (!Array.isArray(trial.candidates)) {
-    t.skip('the server does not report auto\'s candidates yet (trial result has no `candidates`)');
+  if (!Array.isArray(trial.plan_candidates)) {
+    t.skip('the server does not report auto\'s candidates yet (trial result has no `plan_candidates`)');
     await api(server, 'PUT', '/api/v1/objects', { objects: [] });
     return;
   }
-  assert.ok(trial.candidates.length >= 2, 'auto weighs more than one candidate');
+  assert.ok(trial.plan_candidates.length >= 2, 'auto weighs more than one candidate');
   const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
   await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'listed' });
   await page.click(`#trials-table tr[data-id="${trial.id}"]`);
   await until(() => page.isVisible('#auto-candidates'), { what: 'candidates panel' });
   const rows = await page.$$eval('#candidates-table tbody tr', (trs) => trs.map((tr) => ({ chosen: tr.classList.contains('chosen'), cells: [...tr.children].map((c) => c.textContent) })));
-  assert.equal(rows.length, trial.candidates.length);
-  const chosen = trial.candidates.find((c) => c.chosen);
+  assert.equal(rows.length, trial.plan_candidates.length);
+  const chosen = trial.plan_candidates.find((c) => c.chosen);
   assert.ok(chosen, 'one candidate is chosen');
   const chosenRow = rows.find((r) => r.chosen);
   assert.equal(chosenRow.cells[0], chosen.action);
   const arrows = await page.evaluate(() => window.safefall.candidateArrows());
-  assert.equal(arrows.length, trial.candidates.filter((c) => Number.isFinite(c.predicted_heading_deg)).length);
+  assert.equal(arrows.length, trial.plan_candidates.filter((c) => Number.isFinite(c.predicted_heading_deg)).length);
   assert.equal(arrows.filter((a) => a.chosen).length, 1);
   await screenshot(page, 'bench_auto_candidates');
   await api(server, 'PUT', '/api/v1/objects', { objects: [] });
