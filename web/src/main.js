@@ -204,6 +204,9 @@ conn.on('open', async (hello) => {
     }
     await app.strategy.load();
     await app.trials.refresh();
+    // A page opened after a live fall shows that fall's result.
+    const live = app.trials.list.find((t) => t.source === 'live');
+    if (!app.status.lastFall && live) app.status.setLastFall(await app.trials.detail(live.id));
   } catch (e) {
     app.ui.toast(`Could not load the scene: ${e.message}`);
   }

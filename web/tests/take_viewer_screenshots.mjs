@@ -43,7 +43,7 @@ try {
     if (await page.evaluate(() => window.safefall.replay.playing)) await page.click('#replay-play');
     await page.fill('#replay-scrub', String(Math.round(kReplayAt * 1000)));
     await page.setChecked('#follow', false);
-    await page.evaluate(() => window.safefall.lookAt([-0.8, -0.35, 0.9], [0.3, -0.1, 0.1]));
+    await page.evaluate(() => window.safefall.lookAt([-1.1, -0.75, 1.25], [0.28, -0.12, 0.05]));
     await page.waitForTimeout(1500);
     const out = path.join(kOutDir, `viewer_${width}x${height}.png`);
     await page.screenshot({ path: out });
