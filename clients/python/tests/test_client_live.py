@@ -202,3 +202,20 @@ def test_run_sweep_grid_order_progress_and_errors(client):
     assert rows[1].result is None and rows[1].error.field == "push.force_N"
     with pytest.raises(TypeError, match="grid"):
         run_sweep(client, grid={"seed": 1})
+
+
+def test_live_push_on_a_fallen_robot_needs_reset_first(client):
+    schema = client.openapi()["paths"]["/api/v1/push"]["post"]["requestBody"]["content"][
+        "application/json"]["schema"]
+    if "LivePush" not in schema.get("$ref", ""):
+        pytest.skip("server from before reset_first")
+    client.reset()
+    client.push(heading_deg=0, force_N=40, duration_s=0.2)
+    client.step(1500)  # 1.5 s: the robot has fallen
+    assert client.state().controller.phase == "fallen"
+    with pytest.raises(ApiError) as e:
+        client.push(heading_deg=0, force_N=40, duration_s=0.2)
+    assert e.value.code == "conflict" and e.value.field == "reset_first"
+    assert isinstance(client.push(heading_deg=0, force_N=5, duration_s=0.05,
+                                  reset_first=True).push_id, int)
+    client.reset()
