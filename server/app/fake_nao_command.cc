@@ -29,6 +29,8 @@ constexpr const char* kUsage =
     "  --fsr-noise N       FSR noise sigma [N] (default 0.1)\n"
     "  --body-id TEXT      RobotConfig body id (default FAKE-NAO-0001)\n"
     "  --model-dir DIR     directory with scene.xml and nao.xml (default: models/nao)\n"
+    "  --lockstep          wait for the client's reply to each cycle before stepping on (tests\n"
+    "                      on a loaded machine: slower than real time instead of late cycles)\n"
     "  -h, --help          this text\n"
     "\n"
     "control channel: one JSON object per line, one JSON reply per line, e.g.\n"
@@ -49,6 +51,10 @@ int RunFakeNaoCommand(int argc, char** argv) {
     if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
+    }
+    if (arg == "--lockstep") {
+      options.lockstep = true;
+      continue;
     }
     std::string value;
     bool bad = false;

@@ -340,6 +340,9 @@ struct FakeNao::Impl {
     try {
       if (op == "push") {
         reply = Push(r, &error);
+      } else if (op == "push_end") {  // a push released early (the API's release_on_trigger)
+        world->EndPush();
+        reply = json{{"ok", true}, {"t_s", Now()}};
       } else if (op == "fault") {
         reply = Fault(r, &error);
       } else if (op == "reset") {
@@ -351,7 +354,7 @@ struct FakeNao::Impl {
         reply = State();
         reply["ok"] = true;
       } else {
-        error = "op must be push, fault, reset or state";
+        error = "op must be push, push_end, fault, reset or state";
       }
     } catch (const json::exception& e) {
       error = std::string("bad field type: ") + e.what();
@@ -464,7 +467,17 @@ void FakeNao::Run(const std::atomic<bool>& stop) {
   Clock::time_point next = Clock::now();
   while (!stop.load(std::memory_order_relaxed)) {
     s.StepCycle();
+    const std::uint64_t applied = s.commands_applied;
+    const std::uint64_t sent = s.frames_sent;
     s.SendSensors();
+    if (s.options.lockstep && s.frames_sent > sent) {
+      const Clock::time_point give_up =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(s.options.lockstep_timeout_s));
+      while (s.commands_applied == applied && s.client >= 0 && Clock::now() < give_up) {
+        s.ServeUntil(std::min(give_up, Clock::now() + std::chrono::milliseconds(1)));
+      }
+    }
     next += period;
     if (Clock::now() > next + period) {  // too slow: do not fast-forward to catch up
       ++s.overruns;

@@ -37,6 +37,11 @@ struct FakeNaoOptions {
   double imu_angle_noise_rad = 0.002;
   double joint_angle_noise_rad = 0.0017;
   std::string body_id = "FAKE-NAO-0001";
+  // Lockstep (tests on a loaded machine): after each sensor message wait for the client's reply
+  // (at most lockstep_timeout_s) before stepping on, so that a slow machine slows the emulated
+  // robot down instead of making its cycles late. Off: real time, like the robot.
+  bool lockstep = false;
+  double lockstep_timeout_s = 0.2;
 };
 
 class FakeNao {

@@ -195,7 +195,8 @@ bool NaoLink::Send(const std::vector<std::uint8_t>& frame) {
 
 bool NaoLink::SendCommand(link::CommandMsg command) {
   command.seq = ++command_seq_;
-  const bool ok = Send(link::EncodeCommand(command));
+  last_command_frame_ = link::EncodeCommand(command);
+  const bool ok = Send(last_command_frame_);
   std::lock_guard<std::mutex> lock(health_mutex_);
   if (ok) ++health_.commands_sent;
   health_.server_latency_s = Now() - last_frame_local_s_;

@@ -67,6 +67,9 @@ class NaoLink {
   // Sends a command answering `answers`; stamps seq. Records the frame-in -> command-out time.
   bool SendCommand(link::CommandMsg command);
   bool SendHeartbeat();
+  // Fault injection for tests: raw bytes on the link; the last command frame sent again.
+  bool SendRaw(const std::vector<std::uint8_t>& bytes) { return Send(bytes); }
+  bool ReplayLastCommand() { return !last_command_frame_.empty() && Send(last_command_frame_); }
   void Close();
   // True when no accepted frame came for lost_after_cycles cycles (or not connected).
   bool Lost() const;
@@ -86,6 +89,7 @@ class NaoLink {
   link::FrameReader reader_;
   link::SensorGate gate_;
   std::uint64_t command_seq_ = 0;
+  std::vector<std::uint8_t> last_command_frame_;
   std::uint64_t last_seq_ = 0;
   Clock::time_point epoch_ = Clock::now();
   double last_frame_local_s_ = -1.0;

@@ -115,13 +115,15 @@ struct FakeNaoRig {
   std::string event_log;
 
   explicit FakeNaoRig(const std::string& mode = "lola",
-                      const std::vector<std::string>& bridge_args = {}) {
+                      const std::vector<std::string>& bridge_args = {},
+                      const std::vector<std::string>& fake_args = {}) {
     char tmpl[] = "/tmp/safefall-nao-XXXXXX";
     dir = mkdtemp(tmpl);
     const std::string sock = dir + "/robot.sock";
-    fake = std::make_unique<Process>(
-        std::vector<std::string>{SafefallBinary(), "fake-nao", "--mode", mode, "--socket", sock},
-        R"(control 127\.0\.0\.1:(\d+))", 60);
+    std::vector<std::string> fake_argv = {SafefallBinary(), "fake-nao", "--mode", mode,
+                                          "--socket",       sock};
+    fake_argv.insert(fake_argv.end(), fake_args.begin(), fake_args.end());
+    fake = std::make_unique<Process>(fake_argv, R"(control 127\.0\.0\.1:(\d+))", 60);
     if (!fake->ready()) return;
     control_port = static_cast<std::uint16_t>(std::stoi(fake->match()));
     event_log = dir + "/bridge-events.jsonl";
