@@ -88,7 +88,7 @@ class Clamping(unittest.TestCase):
         self.assertEqual(self.safety.state, "active")
         for i, name in enumerate(bridge.JOINTS):
             self.assertLessEqual(q[i], bridge.LIMITS[name][1] + 1e-12)
-#one cycle of the motor's no-load speed at most
+            # one cycle of the motor's no-load speed at most
             self.assertLessEqual(abs(q[i]), bridge.MAX_SPEED[i] * 0.012 + 1e-12)
         self.assertEqual(max(s), 0.8)
         for k in range(200):
@@ -128,7 +128,7 @@ class Clamping(unittest.TestCase):
         _, s = self.safety.step(t + 0.012, self.sensors, [], 0.012)
         self.assertEqual(self.safety.state, "estop")
         self.assertEqual(max(s), 0.0)
-#A plain command does not leave the e - stop; a rearm does(once the button is released).
+        # A plain command does not leave the e-stop; a rearm does (once the button is released).
         _, s = self.safety.step(t + 0.024, self.sensors, self.cmd(2, [0.0] * 25, [1.0] * 25), 0.012)
         self.assertEqual(self.safety.state, "estop")
         self.sensors["chest_button"] = False
@@ -182,7 +182,7 @@ class OverTheLink(unittest.TestCase):
         self.assertEqual(last["safety"], "active")
         self.assertGreater(last["accel_T_m_s2"][2], 9.0)  # REP-103: +g up when upright
         self.assertAlmostEqual(sum(last["fsr_N"]), 5.305 * 9.81, delta=3.0)
-#Replay the last command, send garbage and an out - of - date answer : all refused, counted.
+        # Replay the last command, send garbage and an out-of-date answer: all refused, counted.
         before = last["refused_commands"]
         accepted = last["last_command_seq"]  # the bridge took this one: resending it is a replay
         self.assertGreater(accepted, 0)
@@ -197,8 +197,8 @@ class OverTheLink(unittest.TestCase):
         time.sleep(0.3)
         events = [e for e in self.bridge.events() if e["kind"] == "safety"]
         self.assertEqual(events[-1]["to"], "hold")
-#Within 100 ms of the last valid command, less the lateness of the robot's own cycle
-#(the fake NAO runs late when this machine is overloaded; LoLA's cycle is what it is).
+        # Within 100 ms of the last valid command, less the lateness of the robot's own cycle
+        # (the fake NAO runs late when this machine is overloaded; LoLA's cycle is what it is).
         self.assertLessEqual(events[-1]["since_last_valid_ms"] - events[-1]["cycle_late_ms"],
                              100.0)
         kinds = set(e["why"] for e in self.bridge.events() if e["kind"] == "refused")
@@ -215,26 +215,37 @@ class V5ThroughNaoqi(unittest.TestCase):
                    SAFEFALL_FAKE_DCM_SOCKET=fake.socket)
         b = harness.Bridge(fake, robot="v5", env=env)
         try:
-            c
-= harness.LinkClient(b.port) hello =
-    c.recv(5) self.assertEqual(hello["robot"], "V5")
-        self.assertEqual(hello["capabilities"], ["dcm"])
+            c = harness.LinkClient(b.port)
+            hello = c.recv(5)
+            self.assertEqual(hello["robot"], "V5")
+            self.assertEqual(hello["capabilities"], ["dcm"])
             self.assertAlmostEqual(hello["cycle_period_s"], 0.010)
-                self.assertEqual(hello["body_id"], "FAKE-NAO-0001")
-                    c.send({"t" : "hello", "v" : 1, "role" : "server"}) frames = [] deadline =
-        time.time() + 1.5 target = None while time.time() < deadline : m =
-                                       c.recv(0.5) if m is None or m.get("t") != "sensor"
-    : continue frames.append(m) if target is None : target =
-                                           list(m["q_rad"]) target[bridge.IDX["LShoulderPitch"]] -=
-    0.5 c.command(m["seq"], target, [1.0] * 25) last =
-        frames[-1] self.assertEqual(last["safety"], "active")
-            self.assertGreater(last["accel_T_m_s2"][2], 9.0) #V5 raw sign undone
-                self.assertAlmostEqual(sum(last["fsr_N"]), 5.305 * 9.81, delta = 3.0) moved =
-            frames[0]["q_rad"][bridge.IDX["LShoulderPitch"]] -
-                last["q_rad"][bridge.IDX["LShoulderPitch"]] self
-                    .assertGreater(moved, 0.3) #the DCM command reached the servo self
-                    .assertGreater(fake.request(op = "state")["commands_applied"], 20) finally
-    : b.stop() fake.stop()
+            self.assertEqual(hello["body_id"], "FAKE-NAO-0001")
+            c.send({"t": "hello", "v": 1, "role": "server"})
+            frames = []
+            deadline = time.time() + 1.5
+            target = None
+            while time.time() < deadline:
+                m = c.recv(0.5)
+                if m is None or m.get("t") != "sensor":
+                    continue
+                frames.append(m)
+                if target is None:
+                    target = list(m["q_rad"])
+                    target[bridge.IDX["LShoulderPitch"]] -= 0.5
+                c.command(m["seq"], target, [1.0] * 25)
+            last = frames[-1]
+            self.assertEqual(last["safety"], "active")
+            self.assertGreater(last["accel_T_m_s2"][2], 9.0)  # V5 raw sign undone
+            self.assertAlmostEqual(sum(last["fsr_N"]), 5.305 * 9.81, delta=3.0)
+            moved = frames[0]["q_rad"][bridge.IDX["LShoulderPitch"]] - \
+                last["q_rad"][bridge.IDX["LShoulderPitch"]]
+            self.assertGreater(moved, 0.3)  # the DCM command reached the servo
+            self.assertGreater(fake.request(op="state")["commands_applied"], 20)
+        finally:
+            b.stop()
+            fake.stop()
 
-          if __name__ ==
-            "__main__" : unittest.main()
+
+if __name__ == "__main__":
+    unittest.main()
