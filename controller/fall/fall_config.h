@@ -2,6 +2,7 @@
 // `/api/v1/controller` and the snapshot's `controller` block).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string_view>
 
@@ -64,6 +65,20 @@ inline constexpr std::string_view FallPhaseName(FallPhase p) {
   return "balancing";
 }
 
+// One candidate the planner weighed at the trigger: the best of its action kind (a step stands
+// for the best of its foot's step zone), with or without inertia shaping.
+struct PlanCandidate {
+  SupportAction action = SupportAction::kNone;
+  bool shaping = false;
+  bool valid = false;   // the action was possible (a foot to stand on)
+  bool trusted = true;  // its prediction can be relied on (docs/controller.md)
+  double predicted_heading_deg = 0.0;
+  double clearance_m = 0.0;  // robust clearance from the objects (+inf without objects)
+  double score = 0.0;        // larger is better
+  bool chosen = false;
+};
+inline constexpr int kMaxPlanCandidates = 10;  // {none, lift ×2, step ×2} × {-, shaping}
+
 // What the controller publishes each tick.
 struct FallStatus {
   FallPhase phase = FallPhase::kBalancing;
@@ -72,6 +87,11 @@ struct FallStatus {
   std::optional<double> default_heading_deg;         // with no action
   std::optional<double> time_to_fall_s;
   std::optional<double> trigger_time_s;
+  bool shaping_used = false;          // inertia shaping runs (chosen by auto or requested)
+  std::optional<double> clearance_m;  // chosen action's predicted clearance (objects only)
+  bool no_safe_action = false;        // objects: no candidate avoids every object
+  int candidate_count = 0;            // entries of `candidates` (auto at the trigger)
+  std::array<PlanCandidate, kMaxPlanCandidates> candidates{};
 };
 
 }  // namespace safefall

@@ -78,6 +78,33 @@ struct FallController::Impl {
     return in;
   }
 
+  // What inertia shaping toward `azimuth` will do (the planner's shaped candidates): per stance
+  // foot, the shaper's CoM velocity relative to that foot at the trigger (its rates clamped to
+  // the joint speeds), integrated over the inertia error's decay, and the inertia it reaches.
+  ShapingEffect PredictShaping(double azimuth_rad, double time_to_fall_s) {
+    ShapingEffect e;
+    e.valid = true;
+    e.azimuth_rad = azimuth_rad;
+    const Eigen::Matrix3d R_W_T = state.R_W_torso.toRotationMatrix();
+    const double k = std::max(params.shaper.gain_1_s, 1e-3);
+    const double reached = 1.0 - std::exp(-k * std::max(time_to_fall_s, 0.0));
+    for (Side stance : {Side::kLeft, Side::kRight}) {
+      CoordVector rates = shaper.Rates(data, R_W_T, stance, azimuth_rad, nullptr);
+      for (int c = 0; c < kNumCoords; ++c) {
+        const double limit = model->Limit(model->CoordJoints()[c]).speed_rad_s;
+        rates[c] = std::clamp(rates[c], -limit, limit);
+      }
+      const Eigen::Vector3d v_W =
+          R_W_T * (ComputeComJacobian(*model, data, RootAtFoot(stance)) * rates);
+      Eigen::Vector3d dp = v_W * (reached / k * params.planner.shaping_com_gain);
+      dp.z() = 0.0;  // the fallen-height test stays on the measured CoM height
+      e.dp_W_com[Index(stance)] = dp;
+    }
+    const Eigen::Matrix3d I_W = RotateInertia(R_W_T, CentroidalInertia_T(data));
+    e.I_W_com = I_W + reached * (shaper.DesiredInertia_W(I_W, azimuth_rad) - I_W);
+    return e;
+  }
+
   void OnTrigger() {
     status.trigger_time_s = state.time_s;
     PlannerInput in;
@@ -88,22 +115,32 @@ struct FallController::Impl {
     in.target_heading_deg = config.target_heading_deg;
     in.objects = &objects;
     EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);  // the planner's input
-    plan = planner.Plan(config.support_action, in, data);
+    // Desired fall direction for inertia shaping: the target, else the safest heading.
+    std::optional<double> shaping_heading = config.target_heading_deg;
+    if (!shaping_heading) shaping_heading = planner.SafestHeading_deg(in);
+    const bool auto_mode = config.support_action == SupportAction::kAuto;
+    if (shaping_heading && (config.inertia_shaping || auto_mode)) {
+      in.shaping = PredictShaping(AzimuthRadFromHeadingDeg(*shaping_heading),
+                                  in.default_prediction.time_to_fall_s);
+    }
+    CandidateSummaries candidates;
+    plan = planner.Plan(config.support_action, in, data, config.inertia_shaping, &candidates);
     status.action_used = plan.action;
     status.default_heading_deg = in.default_prediction.heading_deg;
     status.predicted_heading_deg = plan.prediction.heading_deg;
     status.time_to_fall_s = plan.prediction.time_to_fall_s;
-    // Desired fall direction for inertia shaping.
-    shaping_azimuth.reset();
-    if (config.inertia_shaping) {
-      if (config.target_heading_deg) {
-        shaping_azimuth = AzimuthRadFromHeadingDeg(*config.target_heading_deg);
-      } else if (auto safest = planner.SafestHeading_deg(in)) {
-        if (planner.Clearance_deg(plan.prediction.heading_deg, in) <
-            params.shaping_min_clearance_deg)
-          shaping_azimuth = AzimuthRadFromHeadingDeg(*safest);
-      }
+    status.candidate_count = 0;
+    for (const PlanCandidate& c : candidates) {
+      if (c.valid) status.candidates[status.candidate_count++] = c;
     }
+    const bool have_objects = !objects.empty();
+    status.clearance_m.reset();
+    if (have_objects) status.clearance_m = plan.clearance_m;
+    status.no_safe_action = have_objects && !config.target_heading_deg && plan.clearance_m < 0.0;
+    shaping_azimuth.reset();
+    if (shaping_heading && (plan.shaping || config.inertia_shaping))
+      shaping_azimuth = AzimuthRadFromHeadingDeg(*shaping_heading);
+    status.shaping_used = shaping_azimuth.has_value();
   }
 
   Side StanceSide() const {

@@ -40,7 +40,6 @@ struct FallControllerParams {
   double fallen_lean_rad = 1.2;              // … or the torso leaning more than this
   double catch_height_m = 0.035;     // an unloaded sole this low catches a tilt (trigger check)
   double rest_com_speed_m_s = 0.03;  // CoM slower than this while balancing: "at rest"
-  double shaping_min_clearance_deg = 1e9;  // objects mode: shape whenever shaping is on
 };
 
 class FallController {

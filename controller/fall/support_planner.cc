@@ -42,6 +42,30 @@ bool Overlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Ve
   return true;
 }
 
+// Distance from a point to a convex quadrilateral (0 inside).
+double QuadCircleDistance(const std::array<Eigen::Vector2d, 4>& q, const Eigen::Vector2d& p) {
+  bool inside = true;
+  double best = kInf;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d a = q[i], b = q[(i + 1) % 4];
+    const Eigen::Vector2d ab = b - a;
+    const double cross = ab.x() * (p - a).y() - ab.y() * (p - a).x();
+    if (cross < 0.0) inside = false;
+    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  // Orientation-independent inside test: all cross products of one sign.
+  if (!inside) {
+    bool all_neg = true;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d ab = q[(i + 1) % 4] - q[i];
+      if (ab.x() * (p - q[i]).y() - ab.y() * (p - q[i]).x() > 0.0) all_neg = false;
+    }
+    inside = all_neg;
+  }
+  return inside ? 0.0 : best;
+}
+
 std::array<Eigen::Vector2d, 4> XY(const std::array<Eigen::Vector3d, 4>& c) {
   return {c[0].head<2>(), c[1].head<2>(), c[2].head<2>(), c[3].head<2>()};
 }
@@ -61,13 +85,42 @@ std::array<Eigen::Vector2d, 4> SoleFootprint_W(const SoleRectangle& sole, const 
   return out;
 }
 
+double SupportPlanner::Clearance_m(double heading_deg, const PlannerInput& in) const {
+  if (!in.objects || in.objects->empty()) return kInf;
+  const Eigen::Vector2d a = in.predictor.p_W_origin;
+  const Eigen::Vector2d ab = config_.body_length_m * DirectionFromHeadingDeg(heading_deg);
+  double best = kInf;
+  for (const AvoidObject& o : *in.objects) {
+    const double t = std::clamp((o.p_W - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double c = (a + t * ab - o.p_W).norm() - o.radius_m - config_.body_half_width_m;
+    const double w = std::max(o.weight, 1e-6);
+    best = std::min(best, c >= 0.0 ? c / w : c * w);
+  }
+  return best;
+}
+
+double SupportPlanner::RobustClearance_m(double heading_deg, double uncertainty_deg,
+                                         const PlannerInput& in) const {
+  if (!in.objects || in.objects->empty()) return kInf;
+  // The clearance from one object falls as the heading turns toward it: the worst heading of
+  // the interval is the one nearest each object's direction (checked per object, plus ends).
+  double best = std::min(Clearance_m(heading_deg - uncertainty_deg, in),
+                         Clearance_m(heading_deg + uncertainty_deg, in));
+  for (const AvoidObject& o : *in.objects) {
+    const double dir = HeadingDegFromVector(o.p_W - in.predictor.p_W_origin);
+    const double delta = std::remainder(dir - heading_deg, 360.0);
+    if (std::abs(delta) <= uncertainty_deg) best = std::min(best, Clearance_m(dir, in));
+  }
+  return best;
+}
+
 double SupportPlanner::Clearance_deg(double heading_deg, const PlannerInput& in) const {
   if (!in.objects) return kInf;
   double best = kInf;
   for (const AvoidObject& o : *in.objects) {
     const Eigen::Vector2d d = o.p_W - in.predictor.p_W_origin;
     const double dist = d.norm();
-    if (dist - o.radius_m > config_.fall_radius_m) continue;
+    if (dist - o.radius_m > config_.body_length_m) continue;
     const double center = HeadingDegFromVector(d);
     const double half =
         dist <= o.radius_m + config_.body_half_width_m
@@ -81,29 +134,63 @@ double SupportPlanner::Clearance_deg(double heading_deg, const PlannerInput& in)
 
 std::optional<double> SupportPlanner::SafestHeading_deg(const PlannerInput& in) const {
   if (!in.objects || in.objects->empty()) return std::nullopt;
-  double best_h = 0.0, best_s = -1.0;
+  double best_h = 0.0, best_s = -kInf;
   for (int h = -179; h <= 180; ++h) {
-    const double s = Clearance_deg(h, in);
+    const double s = Clearance_m(h, in);
     if (s > best_s) {
       best_s = s;
       best_h = h;
     }
   }
-  if (std::isinf(best_s)) return std::nullopt;
   return best_h;
 }
 
-double SupportPlanner::Score(double heading_deg, bool falls, const PlannerInput& in) const {
+double SupportPlanner::Score(double heading_deg, bool falls, double uncertainty_deg,
+                             const PlannerInput& in) const {
   if (in.target_heading_deg) {
     const double cost = falls ? HeadingDistanceDeg(heading_deg, *in.target_heading_deg)
                               : config_.not_falling_cost_deg;
     return -cost;
   }
-  // A candidate predicted not to fall is scored by where it leans (conservative: the prediction
-  // of recovery is the least reliable one).
+  // A candidate predicted not to fall is scored by where it leans (conservative).
   (void)falls;
-  const double s = Clearance_deg(heading_deg, in);
+  const double s = RobustClearance_m(heading_deg, uncertainty_deg, in);
   return std::isinf(s) ? 1e6 : s;
+}
+
+double SupportPlanner::Uncertainty_deg(SupportAction a, bool shaping) const {
+  double u = config_.uncertainty_none_deg;
+  if (a == SupportAction::kLiftLeft || a == SupportAction::kLiftRight)
+    u = config_.uncertainty_lift_deg;
+  if (a == SupportAction::kStepLeft || a == SupportAction::kStepRight)
+    u = config_.uncertainty_step_deg;
+  return u + (shaping ? config_.uncertainty_shaping_deg : 0.0);
+}
+
+double SupportPlanner::Cost_m(SupportAction a, bool shaping) const {
+  double c = 0.0;
+  if (a == SupportAction::kLiftLeft || a == SupportAction::kLiftRight) c = config_.lift_cost_m;
+  if (a == SupportAction::kStepLeft || a == SupportAction::kStepRight) c = config_.step_cost_m;
+  return c + (shaping ? config_.shaping_cost_m : 0.0);
+}
+
+void SupportPlanner::Finish(SupportPlan& plan, const PlannerInput& in) const {
+  const double u = Uncertainty_deg(plan.action, plan.shaping);
+  plan.clearance_m = RobustClearance_m(plan.prediction.heading_deg, u, in);
+  plan.nominal_clearance_m = Clearance_m(plan.prediction.heading_deg, in);
+  plan.score = Score(plan.prediction.heading_deg, plan.prediction.falls, u, in);
+  if (!in.target_heading_deg) plan.score -= Cost_m(plan.action, plan.shaping);
+  if (!plan.trusted) plan.score -= 1e3;  // only when nothing trusted is possible
+}
+
+FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPredictorInput& p,
+                                          Side stance, bool shaping, bool with_swing) const {
+  if (!shaping || !in.shaping.valid) return p;
+  FallPredictorInput out = p;
+  out.p_W_com +=
+      in.shaping.dp_W_com[Index(stance)] * (with_swing ? config_.shaping_swing_fraction : 1.0);
+  out.I_W_com = in.shaping.I_W_com;
+  return out;
 }
 
 double SupportPlanner::SwingSpeedAlong_m_s(const SolverData& data, const RobotState& state,
@@ -121,41 +208,60 @@ double SupportPlanner::SwingSpeedAlong_m_s(const SolverData& data, const RobotSt
   return v;
 }
 
-SupportPlan SupportPlanner::PlanNone(const PlannerInput& in) const {
+SupportPlan SupportPlanner::PlanNone(const PlannerInput& in, bool shaping) const {
   SupportPlan plan;
   plan.action = SupportAction::kNone;
   plan.prediction = in.default_prediction;
-  plan.score = Score(plan.prediction.heading_deg, plan.prediction.falls, in);
+  if (shaping && in.shaping.valid && in.state) {
+    const RobotState& s = *in.state;
+    // The foot carrying the fall: the loaded one, or the one nearer the capture point.
+    Side stance = Side::kLeft;
+    if (s.foot_loaded[0] != s.foot_loaded[1]) {
+      stance = s.foot_loaded[0] ? Side::kLeft : Side::kRight;
+    } else {
+      const double dl = (s.X_W_foot[0].translation().head<2>() - s.p_W_capture_point).norm();
+      const double dr = (s.X_W_foot[1].translation().head<2>() - s.p_W_capture_point).norm();
+      stance = dl <= dr ? Side::kLeft : Side::kRight;
+    }
+    plan.prediction =
+        predictor_->Predict(in.current, Shaped(in, in.predictor, stance, true, false));
+  }
+  plan.shaping = shaping && in.shaping.valid;
+  Finish(plan, in);
   StorePolygon(in.current, plan);
   return plan;
 }
 
-SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in) const {
+SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool shaping) const {
   const RobotState& s = *in.state;
-  if (!s.foot_loaded[Index(OtherSide(swing))]) return PlanNone(in);
+  if (!s.foot_loaded[Index(OtherSide(swing))]) return PlanNone(in, shaping);
   SupportPolygon stance;
   const auto corners = XY(s.sole_corners_W[Index(OtherSide(swing))]);
   (void)stance.SetConvexHull(corners);
   SupportPlan plan;
   plan.action = swing == Side::kLeft ? SupportAction::kLiftLeft : SupportAction::kLiftRight;
   plan.swing = swing;
+  plan.shaping = shaping && in.shaping.valid;
   FallPredictorInput p = in.predictor;
   Eigen::Vector3d c, v;
   if (predictor_->Propagate(in.current, p, config_.lift_unload_time_s, c, v)) {
     p.p_W_com = c;
     p.v_W_com = v;
   }
-  plan.prediction = predictor_->Predict(stance, p);
+  plan.prediction =
+      predictor_->Predict(stance, Shaped(in, p, OtherSide(swing), plan.shaping, true));
   plan.prediction.time_to_fall_s += config_.lift_unload_time_s;
-  plan.score = Score(plan.prediction.heading_deg, plan.prediction.falls, in);
+  Finish(plan, in);
   StorePolygon(stance, plan);
   return plan;
 }
 
-SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverData& data) const {
+SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverData& data,
+                                     bool shaping) const {
   const RobotState& s = *in.state;
   const Side stance_side = OtherSide(swing);
-  if (!s.foot_loaded[Index(stance_side)]) return PlanNone(in);
+  if (!s.foot_loaded[Index(stance_side)]) return PlanNone(in, shaping);
+  shaping = shaping && in.shaping.valid;
   const auto stance_xy = XY(s.sole_corners_W[Index(stance_side)]);
   SupportPolygon stance;
   (void)stance.SetConvexHull(stance_xy);
@@ -166,99 +272,231 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
   const double yaw_stance = YawOf(X_W_stance);
   const double tau_max = std::clamp(in.default_prediction.time_to_fall_s - config_.margin_s,
                                     config_.min_step_time_s, config_.max_step_time_s);
-  SupportPlan best = PlanNone(in);
-  best.score = -kInf;
-  best.action = SupportAction::kNone;
   const SupportAction action =
       swing == Side::kLeft ? SupportAction::kStepLeft : SupportAction::kStepRight;
-  std::array<Eigen::Vector2d, 8> pts;
-  for (int ti = 0; ti < config_.step_times; ++ti) {
-    // Shorter swings land sooner but reach less far (zone radius ∝ τ).
-    const double tau = config_.step_times == 1
-                           ? tau_max
-                           : config_.min_step_time_s + (tau_max - config_.min_step_time_s) * ti /
-                                                           (config_.step_times - 1);
-    // CoM at landing: on the stance sole alone during the swing.
-    FallPredictorInput p = in.predictor;
+  const int n_times = std::clamp(config_.step_times, 1, 8);
+  const int n_dirs = std::clamp(config_.zone_directions, 1, 64);
+  const int n_radii = std::max(config_.zone_radii, 1);
+  const int n_yaws = static_cast<int>(config_.foot_yaws_deg.size());
+  // Per swing time: the CoM at landing (on the stance sole alone during the swing) and the
+  // zone reach per direction.
+  std::array<double, 8> taus{};
+  std::array<FallPredictorInput, 8> at_landing{};
+  std::array<double, 64> speed{};
+  for (int a = 0; a < n_dirs; ++a) {
+    const double ang = 2.0 * std::numbers::pi * a / n_dirs;
+    speed[a] = SwingSpeedAlong_m_s(data, s, swing, {std::cos(ang), std::sin(ang)});
+  }
+  for (int ti = 0; ti < n_times; ++ti) {
+    taus[ti] = n_times == 1 ? tau_max
+                            : config_.min_step_time_s +
+                                  (tau_max - config_.min_step_time_s) * ti / (n_times - 1);
+    FallPredictorInput p = Shaped(in, in.predictor, stance_side, shaping, true);
     Eigen::Vector3d c, v;
-    if (predictor_->Propagate(stance, p, tau, c, v)) {
+    if (predictor_->Propagate(stance, p, taus[ti], c, v)) {
       p.p_W_com = c;
       p.v_W_com = v;
     }
-    for (int a = 0; a < config_.zone_directions; ++a) {
-      const double ang = 2.0 * std::numbers::pi * a / config_.zone_directions;
-      const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
-      const double reach =
-          SwingSpeedAlong_m_s(data, s, swing, d) * config_.zone_speed_fraction * tau;
-      for (int ri = 1; ri <= config_.zone_radii; ++ri) {
-        const Eigen::Vector2d target = p_swing + d * reach * ri / config_.zone_radii;
-        if ((target - p_stance).norm() > config_.max_step_m) continue;
-        for (double yaw_deg : config_.foot_yaws_deg) {
-          // Positive API yaw = toe outward for that foot (right: clockwise).
-          const double yaw_out = (swing == Side::kRight ? -1.0 : 1.0) * yaw_deg / kDegPerRad;
-          const double yaw = yaw_stance + yaw_out;
-          const auto foot = SoleFootprint_W(model_->Sole(swing), target, yaw);
-          if (Overlap(foot, stance_xy, config_.sole_clearance_m)) continue;
-          // The swing foot must stay on its own side of the stance foot.
-          const Eigen::Vector2d rel = Eigen::Rotation2Dd(-yaw_stance) * (target - p_stance);
-          if ((swing == Side::kLeft ? rel.y() : -rel.y()) < 0.0) continue;
-          for (int i = 0; i < 4; ++i) {
-            pts[i] = stance_xy[i];
-            pts[4 + i] = foot[i];
-          }
-          SupportPolygon poly;
-          (void)poly.SetConvexHull(pts);
-          FallPrediction pred = predictor_->Predict(poly, p);
-          pred.time_to_fall_s += tau;
-          const double score = Score(pred.heading_deg, pred.falls, in) -
-                               1e-3 * (target - p_swing).norm();  // prefer shorter steps on ties
-          if (score > best.score) {
-            best.action = action;
-            best.swing = swing;
-            best.p_W_step = target;
-            best.yaw_W_step_rad = yaw;
-            best.duration_s = tau;
-            best.prediction = pred;
-            best.score = score;
-            StorePolygon(poly, best);
-          }
+    at_landing[ti] = p;
+  }
+  SupportPlan best = PlanNone(in, shaping);
+  best.score = -kInf;
+  best.action = SupportAction::kNone;
+  std::array<Eigen::Vector2d, 8> pts;
+  // One candidate: (swing time, direction, radius index 1..n_radii, yaw index). Returns its score.
+  struct Pick {
+    int ti = -1, a = 0, ri = 0, yi = 0;
+  } pick;
+  bool accurate = false;  // the final re-prediction of the chosen step
+  auto evaluate = [&](int ti, int a, int ri, int yi) -> double {
+    a = ((a % n_dirs) + n_dirs) % n_dirs;
+    const double ang = 2.0 * std::numbers::pi * a / n_dirs;
+    const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
+    const double reach = speed[a] * config_.zone_speed_fraction * taus[ti];
+    const Eigen::Vector2d target = p_swing + d * reach * ri / n_radii;
+    if ((target - p_stance).norm() > config_.max_step_m) return -kInf;
+    // Positive API yaw = toe outward for that foot (right: clockwise).
+    const double yaw_out =
+        (swing == Side::kRight ? -1.0 : 1.0) * config_.foot_yaws_deg[yi] / kDegPerRad;
+    const double yaw = yaw_stance + yaw_out;
+    const auto foot = SoleFootprint_W(model_->Sole(swing), target, yaw);
+    if (Overlap(foot, stance_xy, config_.sole_clearance_m)) return -kInf;
+    // The swing foot must stay on its own side of the stance foot.
+    const Eigen::Vector2d rel = Eigen::Rotation2Dd(-yaw_stance) * (target - p_stance);
+    if ((swing == Side::kLeft ? rel.y() : -rel.y()) < 0.0) return -kInf;
+    // Free floor only: the landed sole keeps object_clearance_m from every object.
+    if (in.objects) {
+      for (const AvoidObject& o : *in.objects) {
+        if (QuadCircleDistance(foot, o.p_W) < o.radius_m + config_.object_clearance_m) return -kInf;
+      }
+    }
+    for (int i = 0; i < 4; ++i) {
+      pts[i] = stance_xy[i];
+      pts[4 + i] = foot[i];
+    }
+    SupportPolygon poly;
+    (void)poly.SetConvexHull(pts);
+    const FallPredictorInput& p = at_landing[ti];
+    FallPrediction pred = (accurate ? *predictor_ : search_predictor_).Predict(poly, p);
+    pred.time_to_fall_s += taus[ti];
+    SupportPlan c;
+    c.action = action;
+    c.swing = swing;
+    c.shaping = shaping;
+    c.prediction = pred;
+    // Trust: a step predicted to stop the fall, or to send the robot back against its motion
+    // at landing (the heel or the far edge becoming the pivot: a rebound the rigid-body model
+    // does not capture), is not relied on.
+    const Eigen::Vector2d v_land = p.v_W_com.head<2>();
+    c.trusted = pred.falls;
+    if (c.trusted && v_land.norm() > 0.05) {
+      const double v_heading = HeadingDegFromVector(v_land);
+      c.trusted = HeadingDistanceDeg(pred.heading_deg, v_heading) <= config_.max_step_reversal_deg;
+    }
+    Finish(c, in);
+    c.score -= 1e-3 * (target - p_swing).norm();  // prefer shorter steps on ties
+    if (accurate || c.score > best.score) {
+      pick = {ti, a, ri, yi};
+      c.p_W_step = target;
+      c.yaw_W_step_rad = yaw;
+      c.duration_s = taus[ti];
+      StorePolygon(poly, c);
+      best = c;
+    }
+    return c.score;
+  };
+  // Coarse pass: every coarse_stride-th direction, half and full radius, the middle yaw.
+  struct Cell {
+    double score = -kInf;
+    int ti = 0, a = 0, ri = 1;
+  };
+  std::array<Cell, 8> top{};
+  const int n_top = std::clamp(config_.refine_count, 1, 8);
+  const int stride = std::max(config_.coarse_stride, 1);
+  const int mid_yaw = n_yaws / 2;
+  for (int ti = 0; ti < n_times; ++ti) {
+    for (int a = 0; a < n_dirs; a += stride) {
+      double cell = -kInf;
+      int cell_ri = n_radii;
+      for (int ri : {std::max(1, n_radii / 2), n_radii}) {
+        const double v = evaluate(ti, a, ri, mid_yaw);
+        if (v > cell) {
+          cell = v;
+          cell_ri = ri;
+        }
+      }
+      // Keep the n_top best cells (insertion into a short sorted array).
+      for (int k = 0; k < n_top; ++k) {
+        if (cell > top[k].score) {
+          for (int m = n_top - 1; m > k; --m) top[m] = top[m - 1];
+          top[k] = {cell, ti, a, cell_ri};
+          break;
         }
       }
     }
   }
-  if (best.action == SupportAction::kNone) return PlanNone(in);
+  // Fine pass around the best cells: neighbouring directions and radii, every yaw.
+  for (int k = 0; k < n_top; ++k) {
+    if (top[k].score == -kInf) continue;
+    for (int da = -(stride - 1); da <= stride - 1; ++da) {
+      for (int ri = std::max(1, top[k].ri - 1); ri <= std::min(n_radii, top[k].ri + 1); ++ri) {
+        for (int yi = 0; yi < n_yaws; ++yi) (void)evaluate(top[k].ti, top[k].a + da, ri, yi);
+      }
+    }
+  }
+  if (best.action == SupportAction::kNone || pick.ti < 0) return PlanNone(in, shaping);
+  // The chosen step at full accuracy (what is published and executed).
+  accurate = true;
+  (void)evaluate(pick.ti, pick.a, pick.ri, pick.yi);
   return best;
 }
 
-SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in,
-                                 SolverData& data) const {
+SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in, SolverData& data,
+                                 bool force_shaping, CandidateSummaries* summaries) const {
+  const bool shaped = force_shaping && in.shaping.valid;
+  if (summaries) *summaries = CandidateSummaries{};
   switch (requested) {
     case SupportAction::kNone:
-      return PlanNone(in);
+      return PlanNone(in, shaped);
     case SupportAction::kLiftLeft:
-      return PlanLift(Side::kLeft, in);
+      return PlanLift(Side::kLeft, in, shaped);
     case SupportAction::kLiftRight:
-      return PlanLift(Side::kRight, in);
+      return PlanLift(Side::kRight, in, shaped);
     case SupportAction::kStepLeft:
-      return PlanStep(Side::kLeft, in, data);
+      return PlanStep(Side::kLeft, in, data, shaped);
     case SupportAction::kStepRight:
-      return PlanStep(Side::kRight, in, data);
+      return PlanStep(Side::kRight, in, data, shaped);
     case SupportAction::kAuto:
       break;
   }
-  SupportPlan best = PlanNone(in);
+  SupportPlan best = PlanNone(in, shaped);
   const bool have_goal = in.target_heading_deg || (in.objects && !in.objects->empty());
   if (!have_goal) return best;
-  if (!in.target_heading_deg && best.score >= config_.safe_clearance_deg) return best;
-  for (SupportAction a : {SupportAction::kLiftLeft, SupportAction::kLiftRight,
-                          SupportAction::kStepLeft, SupportAction::kStepRight}) {
-    const bool is_step = a == SupportAction::kStepLeft || a == SupportAction::kStepRight;
-    if (is_step && !config_.auto_considers_steps) continue;
-    SupportPlan c = Plan(a, in, data);
-    // Steps are predicted less reliably than lifts (docs/controller.md): they must win clearly.
-    const bool step = a == SupportAction::kStepLeft || a == SupportAction::kStepRight;
-    const double bonus_needed = step && !in.target_heading_deg ? config_.step_score_margin_deg : 0;
-    if (c.action != SupportAction::kNone && c.score > best.score + bonus_needed + 1e-9) best = c;
+  best.score = -kInf;
+  int n = 0;
+  std::array<SupportPlan, kMaxPlanCandidates> cands;  // every valid candidate (fallback rule)
+  int n_cands = 0;
+  for (int sh = 0; sh < 2; ++sh) {
+    const bool shaping = sh == 1;
+    if (shaping && !in.shaping.valid) continue;
+    if (force_shaping && in.shaping.valid && !shaping) continue;
+    for (SupportAction a :
+         {SupportAction::kNone, SupportAction::kLiftLeft, SupportAction::kLiftRight,
+          SupportAction::kStepLeft, SupportAction::kStepRight}) {
+      SupportPlan c;
+      switch (a) {
+        case SupportAction::kLiftLeft:
+          c = PlanLift(Side::kLeft, in, shaping);
+          break;
+        case SupportAction::kLiftRight:
+          c = PlanLift(Side::kRight, in, shaping);
+          break;
+        case SupportAction::kStepLeft:
+          c = PlanStep(Side::kLeft, in, data, shaping);
+          break;
+        case SupportAction::kStepRight:
+          c = PlanStep(Side::kRight, in, data, shaping);
+          break;
+        default:
+          c = PlanNone(in, shaping);
+          break;
+      }
+      const bool valid = c.action == a;
+      if (valid && n_cands < static_cast<int>(cands.size())) cands[n_cands++] = c;
+      if (summaries && n < kMaxCandidateSummaries) {
+        CandidateSummary& cs = (*summaries)[n++];
+        cs.action = a;
+        cs.shaping = shaping;
+        cs.valid = valid;
+        cs.trusted = c.trusted;
+        cs.predicted_heading_deg = c.prediction.heading_deg;
+        cs.clearance_m = c.clearance_m;
+        cs.score = c.score;
+      }
+      if (valid && c.score > best.score + 1e-9) best = c;
+    }
+  }
+  // Nothing predicted to clear every object: the smallest predicted overlap (nominal clearance),
+  // shaping preferred on ties within shaping_preference_m.
+  const bool objects_mode = !in.target_heading_deg && in.objects && !in.objects->empty();
+  if (objects_mode && best.trusted && best.clearance_m < 0.0) {
+    SupportPlan fallback = best;
+    double fallback_value = -kInf;
+    for (int i = 0; i < n_cands; ++i) {
+      const SupportPlan& c = cands[i];
+      if (!c.trusted) continue;
+      const double v = c.nominal_clearance_m + (c.shaping ? config_.shaping_preference_m : 0.0);
+      if (v > fallback_value) {
+        fallback_value = v;
+        fallback = c;
+      }
+    }
+    best = fallback;
+  }
+  if (summaries) {
+    for (CandidateSummary& cs : *summaries) {
+      cs.chosen = cs.valid && cs.action == best.action && cs.shaping == best.shaping;
+    }
   }
   return best;
 }

@@ -10,9 +10,22 @@
 // dropped. A step's polygon is the hull of the stance sole and the landed swing sole; the CoM is
 // propagated on the stance sole alone until landing, then the heading is predicted.
 //
-// Choice (`auto`): with target_heading_deg, the smallest |predicted − target|; with objects, the
-// largest weighted angular clearance S(φ) = min_j Δ(φ, [α_j⁻, α_j⁺]) / w_j (docs/controller.md),
-// "no action" kept when its clearance already exceeds safe_clearance_deg.
+// Coarse-to-fine step search: a coarse pass over every other direction (half and full reach,
+// middle yaw) for each swing time, then every radius and yaw around the best refine_count cells.
+// A step never lands on an object (object_clearance_m), and a step predicted to stop the fall or
+// to reverse against the CoM velocity at landing (the heel or far edge becoming the pivot: a
+// rebound the rigid-body model does not capture) is marked untrusted and only taken if nothing
+// trusted is possible.
+//
+// Choice (`auto`): over none, lift left/right, step left/right, each with and without inertia
+// shaping (ShapingEffect, predicted by the controller). With target_heading_deg: the smallest
+// |predicted − target|. With objects: the largest robust clearance [m] — the clearance of the
+// fallen body (a segment of body_length_m, half width body_half_width_m) from every object,
+// weighted, at the worst heading within the candidate's prediction uncertainty — minus a small
+// cost per lift / step / shaping (ties go to the simpler action). When no candidate's robust
+// clearance is ≥ 0 (nothing is predicted to avoid every object): the largest nominal clearance
+// (at the predicted heading itself, i.e. the smallest predicted weighted overlap), ties within
+// shaping_preference_m going to a shaped candidate (shaping keeps steering through the fall).
 //
 // Reads:   RobotState, RobotModel (soles, speed limits), SolverData (after UpdateKinematics at the
 //          measured q), objects, config. Writes: SupportPlan. Params: SupportPlannerConfig.
@@ -41,20 +54,43 @@ struct SupportPlannerConfig {
   int step_times = 3;             // swing durations tried in [min_step_time_s, τ]
   double zone_speed_fraction = 0.5;  // of the no-load Cartesian speed (servos under load)
   double max_step_m = 0.20;          // stance-to-swing ankle distance limit (workspace)
-  int zone_radii = 4;                // grid over the zone
+  int zone_radii = 4;                // fine grid over the zone
   int zone_directions = 16;
   std::vector<double> foot_yaws_deg = {-45.0, -22.5, 0.0, 22.5, 45.0};  // relative to stance
+  // Coarse-to-fine search: a coarse pass (every coarse_stride-th direction, radii 2 and 4, yaw 0)
+  // then the fine grid around the best refine_count coarse cells (±1 direction, every radius/yaw).
+  int coarse_stride = 2;
+  int refine_count = 1;
+  // The search ranks step candidates with the predictor at this multiple of its integration
+  // step (ω·Δt ≈ 0.1 at 16 ms: enough to rank); the chosen step is predicted at full accuracy.
+  int search_step_factor = 8;
   double lift_unload_time_s = 0.04;  // a lifted foot stops carrying load after this
   double sole_clearance_m = 0.005;   // gap kept between soles
-  double body_half_width_m = 0.10;   // widens each object's angular interval
-  double fall_radius_m = 0.65;       // objects farther than this cannot be hit (≈ height)
-  double safe_clearance_deg = 35.0;  // "no action" is good enough above this
-  // target mode: cost of a candidate predicted not to fall
-  double not_falling_cost_deg = 45.0;
-  // objects mode: a step must beat the others by this
-  double step_score_margin_deg = 25.0;
-  // auto among lifts only: the step outcome is predicted too poorly so far (docs/controller.md).
-  bool auto_considers_steps = false;
+  double object_clearance_m = 0.03;  // a landing sole keeps this gap to every object
+  double body_half_width_m = 0.10;   // the falling body: half width …
+  double body_length_m = 0.58;       // … and length (≈ the NAO's height) along its fall
+  // Objects clearance is evaluated over heading ± the candidate's prediction uncertainty (the
+  // measured spread of that kind of candidate, docs/controller.md): robust clearance.
+  double uncertainty_none_deg = 5.0;
+  double uncertainty_lift_deg = 12.0;
+  double uncertainty_step_deg = 15.0;
+  double uncertainty_shaping_deg = 15.0;  // added when shaping
+  double step_cost_m = 0.02;           // tie-breaks: a step must buy this much more clearance …
+  double lift_cost_m = 0.005;          // … a lift this much …
+  double shaping_preference_m = 0.02;  // no safe candidate: shaping wins ties within this
+  double shaping_cost_m = 0.03;        // … and shaping this much
+  double not_falling_cost_deg = 45.0;  // target mode: cost of a candidate predicted not to fall
+  // Untrustworthy step (heel pivot, rebound): the predicted heading turns more than this away
+  // from the CoM velocity at landing, or the step is predicted to stop the fall.
+  double max_step_reversal_deg = 100.0;
+  // Shaping model: the shaper's CoM motion relative to the stance foot at the trigger, v_s,
+  // integrated over the inertia error's decay (rate K_I): Δc = v_s (1 − e^(−K_I t_f)) / K_I ·
+  // shaping_com_gain; the prediction runs with c + Δc and the desired inertia. With a swing
+  // task (lift, step) the shaper works in its null space and moves the CoM much less:
+  // × shaping_swing_fraction. Both factors measured on the avoidance benchmark's shaped runs
+  // (docs/controller.md).
+  double shaping_com_gain = 0.5;
+  double shaping_swing_fraction = 0.2;
 };
 
 struct SupportPlan {
@@ -63,10 +99,22 @@ struct SupportPlan {
   Eigen::Vector2d p_W_step = Eigen::Vector2d::Zero();  // step: landed ankle position (x, y)
   double yaw_W_step_rad = 0.0;                         // step: landed foot yaw (world)
   double duration_s = 0.0;                             // step: swing time
-  FallPrediction prediction;                           // after the action
-  double score = 0.0;                                  // larger is better
+  bool shaping = false;                                // inertia shaping is part of the plan
+  bool trusted = true;                                 // the prediction can be relied on
+  FallPrediction prediction;                           // after the action (and shaping)
+  double clearance_m = 0.0;          // robust clearance of the prediction (objects; +inf without)
+  double nominal_clearance_m = 0.0;  // clearance at the predicted heading itself
+  double score = 0.0;                // larger is better
   int support_polygon_size = 0;
   std::array<Eigen::Vector2d, 12> support_polygon_W{};  // predicted polygon (plots, tests)
+};
+
+// What inertia shaping will do (computed once at the trigger by the controller).
+struct ShapingEffect {
+  bool valid = false;
+  double azimuth_rad = 0.0;                   // desired fall direction (world)
+  std::array<Eigen::Vector3d, 2> dp_W_com{};  // CoM shift with the left / right foot as stance
+  Eigen::Matrix3d I_W_com = Eigen::Matrix3d::Zero();  // the desired centroidal inertia
 };
 
 struct PlannerInput {
@@ -76,22 +124,47 @@ struct PlannerInput {
   FallPrediction default_prediction;  // on `current`
   std::optional<double> target_heading_deg;
   const std::vector<AvoidObject>* objects = nullptr;
+  ShapingEffect shaping;  // valid: shaped candidates can be predicted
 };
+
+// The best candidate of each action kind (fall_config.h PlanCandidate; status / viewer).
+using CandidateSummary = PlanCandidate;
+inline constexpr int kMaxCandidateSummaries = kMaxPlanCandidates;
+using CandidateSummaries = std::array<PlanCandidate, kMaxPlanCandidates>;
 
 class SupportPlanner {
  public:
   SupportPlanner(const RobotModel& model, const FallPredictor& predictor,
                  const SupportPlannerConfig& config = {})
-      : model_(&model), predictor_(&predictor), config_(config) {}
+      : model_(&model),
+        predictor_(&predictor),
+        config_(config),
+        search_predictor_(SearchConfig(predictor.config(), config.search_step_factor)) {}
   const SupportPlannerConfig& config() const { return config_; }
 
-  // Plans `requested` (kAuto: the best of all). An impossible request (lifting or stepping the
-  // only support foot) falls back to kNone.
-  SupportPlan Plan(SupportAction requested, const PlannerInput& in, SolverData& data) const;
+  // Plans `requested` (kAuto: the best of all, each with and without shaping when
+  // in.shaping.valid; `force_shaping`: every candidate shaped). A fixed action is predicted
+  // with shaping when `force_shaping`. An impossible request (lifting or stepping the only
+  // support foot) falls back to kNone. `summaries` (optional) receives the best candidate of
+  // each action kind.
+  SupportPlan Plan(SupportAction requested, const PlannerInput& in, SolverData& data,
+                   bool force_shaping = false, CandidateSummaries* summaries = nullptr) const;
 
-  // Candidate scores (larger is better), exposed for tests and the planner's own choice.
-  double Score(double heading_deg, bool falls, const PlannerInput& in) const;
-  // Weighted angular clearance S(φ) of a fall heading among the objects [deg] (∞ without any).
+  // Candidate score (larger is better): target mode −|pred − target|; objects mode the robust
+  // clearance [m] (weighted, see Clearance_m) over heading ± uncertainty_deg.
+  double Score(double heading_deg, bool falls, double uncertainty_deg,
+               const PlannerInput& in) const;
+  // Clearance [m] of a fall toward heading_deg: min over objects j of s_j, with c_j the distance
+  // from the object's axis to the fallen body (segment of body_length_m from the rest CoM) −
+  // radius − body half width, s_j = c_j / w_j if c_j ≥ 0 else c_j · w_j (a heavier object needs
+  // more room and is worse to hit). +inf without objects. Maximising it minimises the worst hit
+  // when nothing avoids every object.
+  double Clearance_m(double heading_deg, const PlannerInput& in) const;
+  // The same, the worst over [heading − u, heading + u].
+  double RobustClearance_m(double heading_deg, double uncertainty_deg,
+                           const PlannerInput& in) const;
+  // Weighted angular clearance [deg] (the gap between the heading and the widened object
+  // interval; ∞ without objects in reach).
   double Clearance_deg(double heading_deg, const PlannerInput& in) const;
   // The heading with the largest clearance (grid of 1°); nullopt without objects in range.
   std::optional<double> SafestHeading_deg(const PlannerInput& in) const;
@@ -101,13 +174,25 @@ class SupportPlanner {
                              const Eigen::Vector2d& d) const;
 
  private:
-  SupportPlan PlanLift(Side swing, const PlannerInput& in) const;
-  SupportPlan PlanStep(Side swing, const PlannerInput& in, SolverData& data) const;
-  SupportPlan PlanNone(const PlannerInput& in) const;
+  SupportPlan PlanLift(Side swing, const PlannerInput& in, bool shaping) const;
+  SupportPlan PlanStep(Side swing, const PlannerInput& in, SolverData& data, bool shaping) const;
+  SupportPlan PlanNone(const PlannerInput& in, bool shaping) const;
+  // The predictor input with the shaping effect applied (stance side's CoM shift).
+  FallPredictorInput Shaped(const PlannerInput& in, const FallPredictorInput& p, Side stance,
+                            bool shaping, bool with_swing) const;
+  double Uncertainty_deg(SupportAction a, bool shaping) const;
+  double Cost_m(SupportAction a, bool shaping) const;
+  void Finish(SupportPlan& plan, const PlannerInput& in) const;
+
+  static FallPredictorConfig SearchConfig(FallPredictorConfig c, int factor) {
+    c.step_s *= std::max(factor, 1);
+    return c;
+  }
 
   const RobotModel* model_;
   const FallPredictor* predictor_;
   SupportPlannerConfig config_;
+  FallPredictor search_predictor_;  // coarser integration step for the step search
 };
 
 // Sole rectangle corners (x, y) of a foot whose ankle is at p (x, y) with yaw, on the floor.

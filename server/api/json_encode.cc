@@ -105,6 +105,23 @@ nlohmann::json ToJson(const TrialRequest& r) {
               {"push_delay_s", r.push_delay_s}};
 }
 
+// The planner's candidates at the trigger: [{action, inertia_shaping, predicted_heading_deg,
+// clearance_m (null without objects), trusted, chosen}, ...].
+static json CandidatesJson(const PlanCandidate* c, int n) {
+  json out = json::array();
+  for (int i = 0; i < n; ++i) {
+    out.push_back(
+        json{{"action", std::string(SupportActionName(c[i].action))},
+             {"inertia_shaping", c[i].shaping},
+             {"predicted_heading_deg", Round(c[i].predicted_heading_deg)},
+             {"clearance_m",
+              std::isfinite(c[i].clearance_m) ? json(Round(c[i].clearance_m)) : json(nullptr)},
+             {"trusted", c[i].trusted},
+             {"chosen", c[i].chosen}});
+  }
+  return out;
+}
+
 // [{"name", "pos": [x,y,z], "quat": [w,x,y,z]}, ...] (world frame), as in the snapshot.
 static json BodiesJson(const std::vector<BodyPose>& poses) {
   json bodies = json::array();
@@ -136,7 +153,11 @@ nlohmann::json ToJson(const Snapshot& s) {
                   {"target_heading_deg", OptNumber(c.target_heading_deg)},
                   {"time_to_fall_s", OptNumber(st.time_to_fall_s)},
                   {"trigger_time_s", OptNumber(st.trigger_time_s)},
-                  {"trigger_lean_deg", Round(c.trigger_lean_deg)}};
+                  {"trigger_lean_deg", Round(c.trigger_lean_deg)},
+                  {"shaping_used", st.shaping_used},
+                  {"clearance_m", OptNumber(st.clearance_m)},
+                  {"no_safe_action", st.no_safe_action},
+                  {"candidates", CandidatesJson(st.candidates.data(), st.candidate_count)}};
   json push = nullptr;
   if (s.push) {
     push = json{{"active", s.push->active},
@@ -180,6 +201,10 @@ nlohmann::json TrialSummaryToJson(const TrialResult& r) {
               {"predicted_time_to_fall_s", OptNumber(r.predicted_time_to_fall_s)},
               {"support_action_used", r.support_action_used},
               {"inertia_shaping", r.inertia_shaping},
+              {"shaping_used", r.shaping_used},
+              {"predicted_clearance_m", OptNumber(r.predicted_clearance_m)},
+              {"plan_candidates", CandidatesJson(r.plan_candidates.data(),
+                                                 static_cast<int>(r.plan_candidates.size()))},
               {"objects_hit", r.objects_hit},
               {"trigger_time_s", OptNumber(r.trigger_time_s)},
               {"fall_end_time_s", OptNumber(r.fall_end_time_s)},

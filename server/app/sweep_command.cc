@@ -45,6 +45,7 @@ constexpr const char* kSweepUsage =
     "  --release-on-trigger  end each push when the fall controller triggers (steady push)\n"
     "  --max-time S        per-trial bound after the push [s] (default 3)\n"
     "  --random N          N random trials instead of the grid\n"
+    "  --avoidance         the avoidance benchmark instead (see sweep --avoidance --help)\n"
     "  --seed S            base seed (default 1); trial i uses seed S + i\n"
     "  --threads N         worker threads (default: all cores)\n"
     "  --shard I/N         run only trials with index % N == I (for job arrays); merge the\n"
@@ -178,6 +179,9 @@ class ProgressBar {
 }  // namespace
 
 int RunSweepCommand(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string_view(argv[i]) == "--avoidance") return RunAvoidanceCommand(argc, argv);
+  }
   SweepSpec spec;
   spec.headings_deg.clear();
   for (int h = -180; h < 180; h += 45) spec.headings_deg.push_back(h);

@@ -90,7 +90,10 @@ struct TrialResult {
   std::optional<double> trigger_time_s;
   std::optional<double> fall_end_time_s;
   std::string support_action_used = "none";
-  bool inertia_shaping = false;
+  bool inertia_shaping = false;                 // requested
+  bool shaping_used = false;                    // ran (requested, or chosen by auto)
+  std::optional<double> predicted_clearance_m;  // objects: chosen action's predicted clearance
+  std::vector<PlanCandidate> plan_candidates;   // what auto weighed at the trigger
   std::vector<std::string> objects_hit;
   std::vector<TrackSample> com_track;
   std::vector<TrialFrame> frames;  // body poses at ≈ 30 Hz, same clock as com_track

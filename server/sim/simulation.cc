@@ -1,6 +1,7 @@
 #include "server/sim/simulation.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
@@ -165,6 +166,14 @@ bool Simulation::StepControl() {
   if (status.phase != s.last_phase) {
     if (status.phase == FallPhase::kFalling) {
       s.Emit("fall_detected");
+      if (status.no_safe_action && status.clearance_m) {
+        // Objects: no candidate avoids every object; the planner minimised the worst hit.
+        char detail[96];
+        std::snprintf(detail, sizeof detail, "%s: predicted clearance %.3f m",
+                      std::string(SupportActionName(status.action_used)).c_str(),
+                      *status.clearance_m);
+        s.Emit("no_safe_action", detail);
+      }
       if (s.world->push().active && s.last_push.release_on_trigger) s.world->EndPush();
     }
     if (status.phase == FallPhase::kActing) {

@@ -1,5 +1,7 @@
 #include "server/sim/trial_recorder.h"
 
+#include <cstdio>
+
 #include "controller/heading.h"
 
 namespace safefall {
@@ -98,9 +100,18 @@ void TrialRecorder::Finish(const MujocoWorld& world, const FallStatus& status, b
   result_.predicted_time_to_fall_s = predicted_time_to_fall_s_;
   result_.default_heading_deg = status.default_heading_deg;
   result_.support_action_used = std::string(SupportActionName(status.action_used));
+  result_.shaping_used = status.shaping_used;
+  result_.predicted_clearance_m = status.clearance_m;
+  result_.plan_candidates.assign(status.candidates.begin(),
+                                 status.candidates.begin() + status.candidate_count);
   const auto& touched = world.ObjectsTouched();
   for (std::size_t i = 0; i < touched.size(); ++i) {
-    if (touched[i]) result_.objects_hit.push_back(world.scene().objects[i].name);
+    if (!touched[i]) continue;
+    const ObjectSpec& o = world.scene().objects[i];
+    result_.objects_hit.push_back(o.name);
+    char where[96];
+    std::snprintf(where, sizeof where, "%s at (%.2f, %.2f) m", o.name.c_str(), o.x_m, o.y_m);
+    AddEvent(t, "object_hit", where);
   }
   active_ = false;
   finished_ = true;

@@ -91,8 +91,8 @@ TEST(Cli, ModelThatFailsToLoadPrintsMujocosError) {
   const ScopedTempDir temp;
   const std::string dir = temp.str();
   // The robot loads (the controller's kinematics need it), the scene does not.
-  std::filesystem::copy_file(std::string(safefall::DefaultModelDir()) + "/nao.xml", dir + "/nao.xml",
-                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(std::string(safefall::DefaultModelDir()) + "/nao.xml",
+                             dir + "/nao.xml", std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir + "/scene.xml")
       << "<mujoco><worldbody><geom type=\"bogus\"/></worldbody></mujoco>";
   const ExecResult r = Exec("trial --model-dir " + dir +
@@ -143,6 +143,41 @@ TEST(Cli, SweepRejectsBadFlags) {
   EXPECT_EQ(Exec("sweep --shard 3/2").status, 2);
   EXPECT_EQ(Exec("sweep --forces 1e9").status, 2);
   EXPECT_EQ(Exec("sweep --headings").status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// The avoidance benchmark through the CLI: help, a bad flag named, and shards that merge to the
+// same summary as the unsharded run (probe, none and auto only: --no-actions keeps it quick).
+TEST(Cli, AvoidanceBenchmarkShardsMergeAndBadFlagsAreNamed) {
+  const ExecResult help = Exec("sweep --avoidance --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("avoidable"), std::string::npos);
+  const ExecResult bad = Exec("sweep --avoidance --forces 5");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("--forces"), std::string::npos);
+  ScopedTempDir dir;
+  const std::string d = dir.str();
+  const std::string common = " --avoidance --cases 3 --no-actions --threads 1 --seed 4";
+  ASSERT_EQ(Exec("sweep" + common + " --out " + d + "/full.jsonl").status, 0);
+  ASSERT_EQ(Exec("sweep" + common + " --shard 0/2 --out " + d + "/s0.jsonl").status, 0);
+  ASSERT_EQ(Exec("sweep" + common + " --shard 1/2 --out " + d + "/s1.jsonl").status, 0);
+  ASSERT_EQ(Exec("sweep --avoidance --merge " + d + "/s0.jsonl " + d + "/s1.jsonl --out " + d +
+                 "/merged.jsonl")
+                .status,
+            0);
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::string full = read(d + "/full.summary.json");
+  EXPECT_FALSE(full.empty());
+  EXPECT_EQ(read(d + "/merged.summary.json"), full);
+  EXPECT_NE(read(d + "/full.map.svg").find("<svg"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,128 @@
+// SupportPlanner with objects (no physics): metric clearance and its weighting, the candidate
+// summaries `auto` publishes, and steps that never land on an object.
+#include "controller/fall/support_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "controller/fall/fall_controller.h"
+#include "controller/heading.h"
+#include "tests/controller/fall/fall_test_util.h"
+
+namespace safefall {
+namespace {
+
+// Tilts the standing robot forward (kinematic fake) until the controller triggers.
+void TiltUntilTrigger(FallController& c, SensorFrame& s, GroundTruth& t) {
+  JointCommand cmd;
+  for (int i = 1; i < 400 && c.status().phase == FallPhase::kBalancing; ++i) {
+    const double lean = 0.45 * (i / 400.0) * (i / 400.0);
+    s.time_s = 0.001 * i;
+    t.R_W_torso = Eigen::Quaterniond(Eigen::AngleAxisd(lean, Eigen::Vector3d::UnitY()));
+    t.omega_W_torso = Eigen::Vector3d(0, 0.9 * i / 400.0 / 0.4, 0);
+    for (int f = 0; f < kNumFsrs; ++f) s.fsr_N[f] = (f % 4) < 2 ? 13.0 : 0.0;
+    c.Update(s, &t, cmd);
+  }
+}
+
+TEST(SupportPlanner, MetricClearanceIsNegativeOnTheObjectAndWeighted) {
+  auto model = RobotModel::Load(testing::kNaoModelPath);
+  ASSERT_TRUE(model);
+  FallPredictor predictor;
+  SupportPlanner planner(*model.model, predictor);
+  std::vector<AvoidObject> objects = {{{0.35, 0.0}, 0.06, 1.0}};
+  PlannerInput in;
+  in.objects = &objects;
+  // Falling straight onto it: the body axis passes through the object: −(r + half width).
+  EXPECT_NEAR(planner.Clearance_m(0.0, in), -(0.06 + 0.10), 1e-9);
+  EXPECT_GT(planner.Clearance_m(90.0, in), 0.0);
+  EXPECT_GT(planner.Clearance_m(90.0, in), planner.Clearance_m(45.0, in));
+  // Robust clearance: the worst heading within ± u (toward the object).
+  EXPECT_LT(planner.RobustClearance_m(60.0, 20.0, in), planner.Clearance_m(60.0, in));
+  EXPECT_NEAR(planner.RobustClearance_m(60.0, 20.0, in), planner.Clearance_m(40.0, in), 1e-9);
+  // Weight 2: a clear fall counts half, a hit twice.
+  const double clear1 = planner.Clearance_m(90.0, in), hit1 = planner.Clearance_m(0.0, in);
+  objects[0].weight = 2.0;
+  EXPECT_NEAR(planner.Clearance_m(90.0, in), 0.5 * clear1, 1e-9);
+  EXPECT_NEAR(planner.Clearance_m(0.0, in), 2.0 * hit1, 1e-9);
+  const auto safest = planner.SafestHeading_deg(in);
+  ASSERT_TRUE(safest);
+  EXPECT_NEAR(std::abs(*safest), 180.0, 1.0);
+}
+
+TEST(SupportPlanner, AutoPublishesEveryCandidateAndChoosesTheBestScore) {
+  SensorFrame s;
+  GroundTruth t;
+  FallControllerConfig config;
+  config.support_action = SupportAction::kAuto;
+  // Where the tilt falls without objects, then an object 0.35 m along that path.
+  auto probe = testing::StandingController(s, t, config);
+  ASSERT_TRUE(probe);
+  TiltUntilTrigger(*probe, s, t);
+  ASSERT_TRUE(probe->status().default_heading_deg);
+  const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe->status().default_heading_deg);
+  auto c = testing::StandingController(s, t, config);
+  ASSERT_TRUE(c);
+  c->SetObjects({{0.35 * d + c->state().p_W_com.head<2>(), 0.08, 1.0}});
+  TiltUntilTrigger(*c, s, t);
+  const FallStatus& st = c->status();
+  ASSERT_NE(st.phase, FallPhase::kBalancing);
+  // none, two lifts, two steps, each with and without shaping (both feet loaded).
+  EXPECT_EQ(st.candidate_count, kMaxPlanCandidates);
+  int chosen = 0;
+  double best = -1e18;
+  for (int i = 0; i < st.candidate_count; ++i) best = std::max(best, st.candidates[i].score);
+  for (int i = 0; i < st.candidate_count; ++i) {
+    const PlanCandidate& k = st.candidates[i];
+    if (!k.chosen) continue;
+    ++chosen;
+    EXPECT_EQ(k.score, best);
+    EXPECT_EQ(k.action, st.action_used);
+    EXPECT_EQ(k.shaping, st.shaping_used);
+    ASSERT_TRUE(st.clearance_m);
+    EXPECT_NEAR(*st.clearance_m, k.clearance_m, 1e-12);
+  }
+  EXPECT_EQ(chosen, 1);
+  // The no-action candidate falls onto the object; the chosen one is predicted clear of it.
+  EXPECT_LT(st.candidates[0].clearance_m, 0.0);
+  EXPECT_GT(*st.clearance_m, 0.0);
+  EXPECT_FALSE(st.no_safe_action);
+}
+
+TEST(SupportPlanner, StepsNeverLandOnAnObject) {
+  FallControllerConfig config;
+  config.support_action = SupportAction::kStepRight;
+  config.target_heading_deg = 60.0;
+  SensorFrame s;
+  GroundTruth t;
+  auto free_floor = testing::StandingController(s, t, config);
+  ASSERT_TRUE(free_floor);
+  TiltUntilTrigger(*free_floor, s, t);
+  ASSERT_EQ(free_floor->plan().action, SupportAction::kStepRight);
+  const Eigen::Vector2d p_step = free_floor->plan().p_W_step;
+  // An object exactly where that step landed: the new step keeps off it.
+  auto c = testing::StandingController(s, t, config);
+  ASSERT_TRUE(c);
+  const double radius_m = 0.04;
+  c->SetObjects({{p_step, radius_m, 1.0}});
+  TiltUntilTrigger(*c, s, t);
+  const SupportPlan& plan = c->plan();
+  ASSERT_EQ(plan.action, SupportAction::kStepRight);
+  auto model = RobotModel::Load(testing::kNaoModelPath);
+  ASSERT_TRUE(model);
+  const auto foot =
+      SoleFootprint_W(model.model->Sole(Side::kRight), plan.p_W_step, plan.yaw_W_step_rad);
+  // The sole outline (corners and points every tenth of each edge) outside the object (+ the
+  // clearance kept).
+  for (int i = 0; i < 4; ++i) {
+    for (double f = 0.0; f < 1.0; f += 0.1) {
+      const Eigen::Vector2d p = foot[i] + f * (foot[(i + 1) % 4] - foot[i]);
+      EXPECT_GT((p - p_step).norm(), radius_m);
+    }
+  }
+  EXPECT_GT((plan.p_W_step - p_step).norm(), radius_m);
+}
+
+}  // namespace
+}  // namespace safefall
