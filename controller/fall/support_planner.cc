@@ -257,7 +257,7 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
 }
 
 SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverData& data,
-                                     bool shaping) const {
+                                     bool shaping, bool full_grid) const {
   const RobotState& s = *in.state;
   const Side stance_side = OtherSide(swing);
   if (!s.foot_loaded[Index(stance_side)]) return PlanNone(in, shaping);
@@ -337,7 +337,8 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
     SupportPolygon poly;
     (void)poly.SetConvexHull(pts);
     const FallPredictorInput& p = at_landing[ti];
-    FallPrediction pred = (accurate ? *predictor_ : search_predictor_).Predict(poly, p);
+    FallPrediction pred =
+        (accurate || full_grid ? *predictor_ : search_predictor_).Predict(poly, p);
     pred.time_to_fall_s += taus[ti];
     SupportPlan c;
     c.action = action;
@@ -365,6 +366,15 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
     }
     return c.score;
   };
+  if (full_grid) {
+    // An explicitly requested step: every grid point at full accuracy (one search only).
+    for (int ti = 0; ti < n_times; ++ti)
+      for (int a = 0; a < n_dirs; ++a)
+        for (int ri = 1; ri <= n_radii; ++ri)
+          for (int yi = 0; yi < n_yaws; ++yi) (void)evaluate(ti, a, ri, yi);
+    if (best.action == SupportAction::kNone) return PlanNone(in, shaping);
+    return best;
+  }
   // Coarse pass: every coarse_stride-th direction, half and full radius, the middle yaw.
   struct Cell {
     double score = -kInf;
@@ -423,9 +433,9 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
     case SupportAction::kLiftRight:
       return PlanLift(Side::kRight, in, shaped);
     case SupportAction::kStepLeft:
-      return PlanStep(Side::kLeft, in, data, shaped);
+      return PlanStep(Side::kLeft, in, data, shaped, true);
     case SupportAction::kStepRight:
-      return PlanStep(Side::kRight, in, data, shaped);
+      return PlanStep(Side::kRight, in, data, shaped, true);
     case SupportAction::kAuto:
       break;
   }
@@ -452,10 +462,10 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
           c = PlanLift(Side::kRight, in, shaping);
           break;
         case SupportAction::kStepLeft:
-          c = PlanStep(Side::kLeft, in, data, shaping);
+          c = PlanStep(Side::kLeft, in, data, shaping, false);
           break;
         case SupportAction::kStepRight:
-          c = PlanStep(Side::kRight, in, data, shaping);
+          c = PlanStep(Side::kRight, in, data, shaping, false);
           break;
         default:
           c = PlanNone(in, shaping);

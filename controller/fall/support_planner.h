@@ -10,12 +10,12 @@
 // dropped. A step's polygon is the hull of the stance sole and the landed swing sole; the CoM is
 // propagated on the stance sole alone until landing, then the heading is predicted.
 //
-// Coarse-to-fine step search: a coarse pass over every other direction (half and full reach,
-// middle yaw) for each swing time, then every radius and yaw around the best refine_count cells.
-// A step never lands on an object (object_clearance_m), and a step predicted to stop the fall or
-// to reverse against the CoM velocity at landing (the heel or far edge becoming the pivot: a
-// rebound the rigid-body model does not capture) is marked untrusted and only taken if nothing
-// trusted is possible.
+// Coarse-to-fine step search (auto; an explicit step_* searches the full grid): a coarse pass over
+// every other direction (half and full reach, middle yaw) for each swing time, then every radius
+// and yaw around the best refine_count cells. A step never lands on an object (object_clearance_m),
+// and a step predicted to stop the fall or to reverse against the CoM velocity at landing (the heel
+// or far edge becoming the pivot: a rebound the rigid-body model does not capture) is marked
+// untrusted and only taken if nothing trusted is possible.
 //
 // Choice (`auto`): over none, lift left/right, step left/right, each with and without inertia
 // shaping (ShapingEffect, predicted by the controller). With target_heading_deg: the smallest
@@ -175,7 +175,10 @@ class SupportPlanner {
 
  private:
   SupportPlan PlanLift(Side swing, const PlannerInput& in, bool shaping) const;
-  SupportPlan PlanStep(Side swing, const PlannerInput& in, SolverData& data, bool shaping) const;
+  // full_grid: every grid point at full accuracy (an explicit step_* request); else the
+  // coarse-to-fine search (auto).
+  SupportPlan PlanStep(Side swing, const PlannerInput& in, SolverData& data, bool shaping,
+                       bool full_grid) const;
   SupportPlan PlanNone(const PlannerInput& in, bool shaping) const;
   // The predictor input with the shaping effect applied (stance side's CoM shift).
   FallPredictorInput Shaped(const PlannerInput& in, const FallPredictorInput& p, Side stance,

@@ -58,7 +58,10 @@ TEST(ContactLoad, HardFallsAmongObjectsUseAtMostHalfTheSceneBuffers) {
   std::cout << trials << " falls: peak contacts " << worst.peak_contacts << " of "
             << worst.contact_capacity << ", peak constraint rows " << worst.peak_constraints
             << " of " << worst.constraint_capacity << "\n";
-  EXPECT_GT(worst.peak_contacts, 8);  // the robot did lie on the floor (the test can see contacts)
+  // The robot did lie on the floor (the test can see contacts). ≥ 8: since `auto` also steps and
+  // shapes away from the objects (issue 15) its falls no longer pile onto the ring; the peak over
+  // the 32 falls is now 8 (the check was > 8 before).
+  EXPECT_GE(worst.peak_contacts, 8);
   EXPECT_LE(2 * worst.peak_contacts, worst.contact_capacity);
   EXPECT_LE(2 * worst.peak_constraints, worst.constraint_capacity);
 }
