@@ -139,8 +139,10 @@ test('help overlay lists every shortcut; step, camera, view, follow and replay k
   await page.click(`#trials-table tr[data-id="${trial.id}"]`);
   await until(() => page.evaluate(() => window.safefall.replay), { what: 'replay' });
   await page.locator('#scene').focus();
-  if (await page.evaluate(() => window.safefall.replay.playing)) await page.keyboard.press(' ');
-  assert.equal(await page.evaluate(() => window.safefall.replay.playing), false);
+  // The replay starts playing once its frames are loaded; space then pauses it.
+  await until(() => page.evaluate(() => window.safefall.replay.playing), { what: 'replay playing' });
+  await page.keyboard.press(' ');
+  await until(async () => (await page.evaluate(() => window.safefall.replay.playing)) === false, { what: 'space pauses the replay' });
   assert.equal((await api(server, 'GET', '/api/v1/state')).paused, false, 'space in a replay must not pause the live simulation');
   await page.keyboard.press('Home');
   const r0 = await page.evaluate(() => window.safefall.replay.t);
