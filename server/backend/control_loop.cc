@@ -1,5 +1,7 @@
 #include "server/backend/control_loop.h"
 
+#include <cstdio>
+
 namespace safefall {
 
 ControlLoop::ControlLoop(RobotInterface& robot, FallController& controller)
@@ -37,6 +39,15 @@ void ControlLoop::OnPhaseChange(FallPhase phase) {
   const double t_s = sensors_.time_s;
   if (phase == FallPhase::kFalling) {
     Emit(t_s, "fall_detected");
+    const FallStatus& status = controller_.status();
+    if (status.no_safe_action && status.clearance_m) {
+      // Objects: no candidate avoids every object; the planner minimised the worst hit.
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "%s: predicted clearance %.3f m",
+                    std::string(SupportActionName(status.action_used)).c_str(),
+                    *status.clearance_m);
+      Emit(t_s, "no_safe_action", detail);
+    }
     if (release_on_trigger_ && release_push_) release_push_();
   }
   if (phase == FallPhase::kActing) {

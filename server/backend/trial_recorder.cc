@@ -1,5 +1,7 @@
 #include "server/backend/trial_recorder.h"
 
+#include <cstdio>
+
 #include "controller/heading.h"
 
 namespace safefall {
@@ -92,7 +94,16 @@ void TrialRecorder::Finish(const TrialWitness& witness, const FallStatus& status
   result_.predicted_time_to_fall_s = predicted_time_to_fall_s_;
   result_.default_heading_deg = status.default_heading_deg;
   result_.support_action_used = std::string(SupportActionName(status.action_used));
-  result_.objects_hit = witness.ObjectsHit();
+  result_.shaping_used = status.shaping_used;
+  result_.predicted_clearance_m = status.clearance_m;
+  result_.plan_candidates.assign(status.candidates.begin(),
+                                 status.candidates.begin() + status.candidate_count);
+  for (const TrialWitness::ObjectHit& hit : witness.ObjectsHit()) {
+    result_.objects_hit.push_back(hit.name);
+    char where[96];
+    std::snprintf(where, sizeof where, "%s at (%.2f, %.2f) m", hit.name.c_str(), hit.x_m, hit.y_m);
+    AddEvent(witness.time_s(), "object_hit", where);
+  }
   active_ = false;
   finished_ = true;
 }

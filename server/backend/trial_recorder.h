@@ -31,8 +31,13 @@ class TrialWitness {
   virtual bool NonFootBodyDown() const = 0;
   // Body poses for replay (may stay empty on a backend without them).
   virtual void BodyPoses(std::vector<BodyPose>& out) const = 0;
-  // Names of the objects touched since the last reset.
-  virtual std::vector<std::string> ObjectsHit() const = 0;
+  // The objects touched since the last reset, with where they stand.
+  struct ObjectHit {
+    std::string name;
+    double x_m = 0.0;
+    double y_m = 0.0;
+  };
+  virtual std::vector<ObjectHit> ObjectsHit() const = 0;
 };
 
 struct TrialRecorderConfig {

@@ -93,9 +93,21 @@ void LiveSession::Reset(std::string pose, std::uint64_t seed, Done done) {
       std::move(done));
 }
 
-void LiveSession::Push(PushSpec push, Done done) {
+void LiveSession::Push(PushSpec push, bool reset_first, Done done) {
   Enqueue(
-      [push = std::move(push)](LiveBackend& backend, CommandOutcome& out) {
+      [this, push = std::move(push), reset_first](LiveBackend& backend, CommandOutcome& out) {
+        const std::string not_standing = NotStanding(backend);
+        if (!not_standing.empty()) {
+          if (!reset_first) {
+            out.error = ApiError{"conflict",
+                                 "push refused: " + not_standing +
+                                     "; only a balancing robot is pushed (reset it first, or "
+                                     "send reset_first: true)",
+                                 "reset_first"};
+            return;
+          }
+          if (!backend.Reset(backend.pose(), 0, &out.error)) return;
+        }
         const double t_s = backend.time_s();
         const int id = backend.Push(push, &out.error);
         if (id > 0) {
@@ -107,6 +119,15 @@ void LiveSession::Push(PushSpec push, Done done) {
         }
       },
       std::move(done));
+}
+
+std::string LiveSession::NotStanding(const LiveBackend& backend) const {
+  if (trial_fell_) return "the robot fell in the last trial and lies fallen";
+  Snapshot s;
+  backend.FillSnapshot(s);
+  const FallPhase phase = s.controller_status.phase;
+  if (phase == FallPhase::kBalancing) return "";
+  return "the robot is " + std::string(FallPhaseName(phase));
 }
 
 void LiveSession::UpdateController(ControllerUpdate update, Done done) {
@@ -124,6 +145,7 @@ void LiveSession::SetObjects(std::vector<ObjectSpec> objects, Done done) {
         if (backend.SetObjects(objects, &out.error)) {
           out.error = {};
           model_dirty_ = true;
+          trial_fell_ = false;  // the rebuild stood the robot up again
         }
       },
       std::move(done));
@@ -135,6 +157,7 @@ void LiveSession::SetProfile(Profile profile, Done done) {
         if (backend.SetProfile(profile, &out.error)) {
           out.error = {};
           model_dirty_ = true;
+          trial_fell_ = false;
         }
       },
       std::move(done));
@@ -282,6 +305,9 @@ void LiveSession::Publish() {
   snapshot->paused = pacing.paused;
   snapshot->speed = pacing.speed;
   snapshot->backend = capabilities_.backend;
+  // The live phase ends with the trial: once it recorded a fall the robot is fallen (it may
+  // still slide down an object, the controller's own fall detection lagging behind).
+  if (trial_fell_) snapshot->controller_status.phase = FallPhase::kFallen;
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
     latest_ = std::move(snapshot);
@@ -297,6 +323,7 @@ void LiveSession::CollectFinishedTrial() {
   std::optional<TrialResult> result = backend_->TakeFinishedTrial();
   if (!result) return;
   result->source = "live";
+  trial_fell_ = result->fell;
   const double t_s = backend_->time_s();
   std::shared_ptr<const TrialResult> stored = store_->Add(std::move(*result));
   Emit(SessionEvent{t_s, "trial_done", "", stored->id, 0});
@@ -304,6 +331,9 @@ void LiveSession::CollectFinishedTrial() {
 
 // The backend's events (its control loop is the one emitter of each) pass through unchanged.
 void LiveSession::OnBackendEvent(const TrialEvent& event) {
+  if (event.event == "reset" || event.event == "push_started" || event.event == "sim_diverged") {
+    trial_fell_ = false;
+  }
   Emit(SessionEvent{event.t_s, event.event, event.detail, 0, 0});
 }
 

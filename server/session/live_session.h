@@ -88,7 +88,10 @@ class LiveSession {
   // (or on the calling thread when the mailbox refuses the command). A rejected command changes
   // nothing. Every outcome carries the pacing state after the command (outcome.sim).
   void Reset(std::string pose, std::uint64_t seed, Done done);  // outcome.snapshot
-  void Push(PushSpec push, Done done);                          // outcome.push_id, applied_at_s
+  // A push needs a standing robot (phase balancing, no fall since the last reset or push): else
+  // it is refused with a conflict, or with reset_first the robot is first reset into its pose.
+  void Push(PushSpec push, bool reset_first, Done done);  // outcome.push_id, applied_at_s
+  void Push(PushSpec push, Done done) { Push(std::move(push), false, std::move(done)); }
   void UpdateController(ControllerUpdate update, Done done);    // outcome.controller
   void SetObjects(std::vector<ObjectSpec> objects, Done done);  // outcome.objects
   void SetProfile(Profile profile, Done done);                  // outcome.profile
@@ -120,6 +123,8 @@ class LiveSession {
   void RunDueTicks();
   void Publish();
   void CollectFinishedTrial();
+  // Why the robot cannot be pushed now ("" if it can): not balancing, or fallen in the last trial.
+  std::string NotStanding(const LiveBackend& backend) const;
   void OnBackendEvent(const TrialEvent& event);
   void Emit(SessionEvent event);
   void UpdateConfigCopy();
@@ -141,6 +146,7 @@ class LiveSession {
 
   // Loop-thread state.
   Clock::time_point next_publish_;
+  bool trial_fell_ = false;   // the live trial ended in a fall: the phase is fallen until a reset
   bool model_dirty_ = false;  // DescribeModel() must be refreshed (objects/profile rebuilt)
   Clock::time_point rtf_wall_start_;
   double rtf_window_sim_s_ = 0.0;    // sim seconds stepped in the current window

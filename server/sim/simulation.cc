@@ -1,6 +1,7 @@
 #include "server/sim/simulation.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "controller/estimation/make_estimator.h"
 #include "controller/fall/fall_controller.h"
@@ -42,11 +43,12 @@ struct Simulation::Impl final : TrialWitness {
           {name ? name : "", Eigen::Vector3d(d->xpos + 3 * b), Eigen::Vector4d(d->xquat + 4 * b)});
     }
   }
-  std::vector<std::string> ObjectsHit() const override {
-    std::vector<std::string> hit;
+  std::vector<ObjectHit> ObjectsHit() const override {
+    std::vector<ObjectHit> hit;
     const auto& touched = world->ObjectsTouched();
     for (std::size_t i = 0; i < touched.size(); ++i) {
-      if (touched[i]) hit.push_back(scene->objects[i].name);
+      const ObjectSpec& o = scene->objects[i];
+      if (touched[i]) hit.push_back({o.name, o.x_m, o.y_m});
     }
     return hit;
   }
