@@ -12,7 +12,9 @@ namespace {
 
 void BM_NaoFrameInToCommandOut(benchmark::State& state) {
   std::string error;
-  auto controller = FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error);
+  auto controller =
+      FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error,
+                             EstimatorKind::kImuFsr);  // the robot has no ground truth
   if (!controller) {
     state.SkipWithError(error.c_str());
     return;

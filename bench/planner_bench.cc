@@ -75,18 +75,18 @@ Recording Record(const FallControllerConfig& config, double push_heading_deg, do
   Recording rec;
   SensorFrame s;
   GroundTruth t;
-  robot.ReadSensors(s);
+  (void)robot.ReadSensors(s);
   robot.ReadGroundTruth(t);
   rec.q_hold = s.q_rad;
   robot.Reset(1, rec.q_hold);
-  robot.ReadSensors(s);
+  (void)robot.ReadSensors(s);
   controller->Reset(s, &t, rec.q_hold);
   const int body = mj_name2id(world.model(), mjOBJ_BODY, "torso");
   const Eigen::Vector2d dir = DirectionFromHeadingDeg(push_heading_deg);
   JointCommand cmd;
   bool pushed = false;
   for (int tick = 0; tick < 4000; ++tick) {
-    robot.ReadSensors(s);
+    (void)robot.ReadSensors(s);
     robot.ReadGroundTruth(t);
     rec.sensors.push_back(s);
     rec.truth.push_back(t);

@@ -13,12 +13,13 @@
 #include <vector>
 
 #include "controller/heading.h"
+#include "server/backend/trial_recorder.h"
 #include "server/nao/lola_format.h"
 #include "server/nao/msgpack_scan.h"
 #include "server/nao/socket_util.h"
+#include "server/sim/mujoco_witness.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/sim_robot.h"
-#include "server/sim/trial_recorder.h"
 
 namespace safefall {
 namespace {
@@ -197,7 +198,7 @@ struct FakeNao::Impl {
       return;
     }
     if (client < 0) return;
-    robot->ReadSensors(sensors);
+    (void)robot->ReadSensors(sensors);  // the simulated board is always read
     if (Now() < freeze_until_s) {
       sensors = frozen;  // a frozen sensor board: the same values again
     } else {
@@ -248,7 +249,7 @@ struct FakeNao::Impl {
     request.profile = profile;
     TrialRecorderConfig rc;
     rc.max_time_s = r.value("max_time_s", 3.0);
-    recorder.Start(*world, request, rc);
+    recorder.Start(MujocoWitness(*world), request, rc);
     last_push = p;
     return json{{"ok", true}, {"t_s", Now()}};
   }
@@ -405,7 +406,7 @@ struct FakeNao::Impl {
       }
     }
     if (recorder.active()) {
-      recorder.Tick(*world, RobotState{}, FallStatus{}, world->push().active);
+      recorder.Tick(MujocoWitness(*world), RobotState{}, FallStatus{}, world->push().active);
       if (recorder.finished()) last_trial = recorder.Take();
     }
     ++cycles;

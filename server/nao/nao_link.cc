@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "server/nao/socket_util.h"
 
@@ -178,6 +179,11 @@ NaoLink::Wait NaoLink::WaitFrame(double timeout_s, link::SensorMsg* out) {
 bool NaoLink::Lost() const {
   if (fd_ < 0) return true;
   return Now() - last_frame_local_s_ > options_.lost_after_cycles * hello_.cycle_period_s;
+}
+
+double NaoLink::SinceLastFrame_s() const {
+  if (last_frame_local_s_ < 0.0) return std::numeric_limits<double>::infinity();
+  return Now() - last_frame_local_s_;
 }
 
 bool NaoLink::Send(const std::vector<std::uint8_t>& frame) {

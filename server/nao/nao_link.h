@@ -73,6 +73,8 @@ class NaoLink {
   void Close();
   // True when no accepted frame came for lost_after_cycles cycles (or not connected).
   bool Lost() const;
+  // Seconds since the last accepted sensor frame arrived (infinite before the first).
+  double SinceLastFrame_s() const;
 
   LinkHealth Health() const;
   double cycle_period_s() const { return hello_.cycle_period_s; }

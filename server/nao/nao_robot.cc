@@ -26,7 +26,13 @@ bool NaoRobot::WaitForFrame(double timeout_s) {
   return true;
 }
 
-void NaoRobot::ReadSensors(SensorFrame& out) { link::ToSensorFrame(latest_, &out); }
+SensorRead NaoRobot::ReadSensors(SensorFrame& out) {
+  if (!has_frame_) return SensorRead::kLinkLost;
+  link::ToSensorFrame(latest_, &out);
+  out.sequence = latest_.seq;
+  out.age_s = link_.SinceLastFrame_s();
+  return link_.Lost() ? SensorRead::kLinkLost : SensorRead::kFresh;
+}
 
 void NaoRobot::WriteCommand(const JointCommand& command) {
   if (!has_frame_) return;

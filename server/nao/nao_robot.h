@@ -23,7 +23,8 @@ class NaoRobot final : public RobotInterface {
   // Waits for the next sensor frame (true), or times out / loses the link (false).
   bool WaitForFrame(double timeout_s);
 
-  void ReadSensors(SensorFrame& out) override;
+  // The newest accepted frame; kLinkLost before the first one or once the link counts as lost.
+  [[nodiscard]] SensorRead ReadSensors(SensorFrame& out) override;
   void WriteCommand(const JointCommand& command) override;
   Capabilities GetCapabilities() const override;
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "controller/estimation/robot_state.h"
-#include "server/sim/sim_types.h"
+#include "server/backend/backend_types.h"
 
 namespace safefall {
 

@@ -48,7 +48,7 @@ AvoidanceRun RunOne(Simulation& sim, const TrialRequest& base, const std::string
   (void)SupportActionFromName(action, req.controller.support_action);
   req.controller.inertia_shaping = !suffix.empty();
   TrialResult r;
-  SimError e;
+  ApiError e;
   run.ok = RunTrialOn(sim, req, &r, &e);
   if (!run.ok) {
     *error = run.strategy + ": " + e.message;
@@ -119,7 +119,7 @@ AvoidanceCaseResult RunAvoidanceCase(Simulation& sim, const AvoidanceSpec& spec,
   probe.controller.inertia_shaping = false;
   probe.objects.clear();
   TrialResult pr;
-  SimError e;
+  ApiError e;
   if (!RunTrialOn(sim, probe, &pr, &e)) {
     out.error = "probe: " + e.message;
     return out;
@@ -128,8 +128,9 @@ AvoidanceCaseResult RunAvoidanceCase(Simulation& sim, const AvoidanceSpec& spec,
   out.probe_fell = pr.fell && pr.fall_heading_deg.has_value();
   if (!out.probe_fell) return out;
   out.probe_heading_deg = pr.fall_heading_deg;
-  const Eigen::Vector2d origin =
-      pr.com_track.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero()) : Eigen::Vector2d(pr.com_track.front().p_W_com.head<2>());
+  const Eigen::Vector2d origin = pr.com_track.empty()
+                                     ? Eigen::Vector2d(Eigen::Vector2d::Zero())
+                                     : Eigen::Vector2d(pr.com_track.front().p_W_com.head<2>());
   std::mt19937_64 rng = CaseRng(spec, c.index, 2);
   const int n = static_cast<int>(std::floor(Uniform(rng, spec.min_objects, spec.max_objects + 1)));
   for (int k = 0; k < std::clamp(n, spec.min_objects, spec.max_objects); ++k) {

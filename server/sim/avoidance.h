@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "server/sim/sim_types.h"
+#include "server/backend/backend_types.h"
 
 namespace safefall {
 

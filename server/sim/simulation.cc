@@ -7,13 +7,13 @@
 #include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
 #include "server/backend/control_loop.h"
+#include "server/sim/mujoco_witness.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/sim_robot.h"
 
 namespace safefall {
 
-// The trial's measurements are the world's exact state (the simulator knows it).
-struct Simulation::Impl final : TrialWitness {
+struct Simulation::Impl {
   SimulationOptions options;
   std::shared_ptr<const SceneModel> scene;
   std::unique_ptr<MujocoWorld> world;
@@ -28,30 +28,6 @@ struct Simulation::Impl final : TrialWitness {
   PushSpec last_push;
   std::function<void(const TrialEvent&)> sink;
   std::unique_ptr<ControlLoop> loop;  // over robot and controller; rebuilt with the robot
-
-  double time_s() const override { return world->time_s(); }
-  Eigen::Vector3d p_W_com() const override { return world->RobotCom(); }
-  bool NonFootBodyDown() const override {
-    return world->NonFootFloorContact() || world->NonFootObjectContact();
-  }
-  void BodyPoses(std::vector<BodyPose>& out) const override {
-    const mjModel* m = world->model();
-    const mjData* d = world->data();
-    for (int b = scene->robot_first_body; b < m->nbody; ++b) {
-      const char* name = mj_id2name(m, mjOBJ_BODY, b);
-      out.push_back(
-          {name ? name : "", Eigen::Vector3d(d->xpos + 3 * b), Eigen::Vector4d(d->xquat + 4 * b)});
-    }
-  }
-  std::vector<ObjectHit> ObjectsHit() const override {
-    std::vector<ObjectHit> hit;
-    const auto& touched = world->ObjectsTouched();
-    for (std::size_t i = 0; i < touched.size(); ++i) {
-      const ObjectSpec& o = scene->objects[i];
-      if (touched[i]) hit.push_back({o.name, o.x_m, o.y_m});
-    }
-    return hit;
-  }
 
   void Emit(const std::string& event, const std::string& detail = {}) {
     loop->Emit(world->time_s(), event, detail);
@@ -182,7 +158,7 @@ int Simulation::Push(const PushSpec& push, ApiError* error) {
   request.seed = s.seed;
   TrialRecorderConfig rc;
   rc.max_time_s = s.trial_max_time_s;
-  s.loop->StartTrial(s, request, rc);  // records and emits "push_started"
+  s.loop->StartTrial(MujocoWitness(*s.world), request, rc);  // records and emits "push_started"
   return s.next_push_id++;
 }
 
@@ -198,7 +174,7 @@ bool Simulation::StepControl() {
       return false;
     }
   }
-  s.loop->Record(s, s.world->push().active);
+  s.loop->Record(MujocoWitness(*s.world), s.world->push().active);
   return true;
 }
 

@@ -66,6 +66,12 @@ std::map<std::string, Parser> Parsers() {
          PushSpec p;
          return ParsePush(b, &p, e);
        }},
+      {"LivePush",
+       [](const json& b, ApiError* e) {
+         PushSpec p;
+         bool reset_first = false;
+         return ParseLivePush(b, &p, &reset_first, e);
+       }},
       {"ControllerConfig",
        [](const json& b, ApiError* e) {
          ControllerPatch p;

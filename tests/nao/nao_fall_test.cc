@@ -2,8 +2,9 @@
 // ← fall controller on the IMU + FSR estimate (no ground truth), paced by the robot's frames.
 // The paper's lift-right push: the controller lifts the right foot and the fake NAO's own ground
 // truth fall heading agrees with the simulator backend's trial of the same push within 10°; the
-// server's trial (estimated) is recorded; then the link faults: the bridge reaches its safe state within 100 ms of the last
-// valid command (robot time) and the server side sees the link lost within 3 cycles.
+// server's trial (estimated) is recorded; then the link faults: the bridge reaches its safe state
+// within 100 ms of the last valid command (robot time) and the server side sees the link lost
+// within 3 cycles.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -59,7 +60,8 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
     ADD_FAILURE() << error;
     return false;
   }
-  auto controller = FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error);
+  auto controller = FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error,
+                                           EstimatorKind::kImuFsr);  // no ground truth on a robot
   if (!controller) {
     ADD_FAILURE() << error;
     return false;
@@ -68,7 +70,7 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
   config.enabled = true;
   controller->SetConfig(config);
   SensorFrame sensors;
-  robot.ReadSensors(sensors);
+  EXPECT_EQ(robot.ReadSensors(sensors), SensorRead::kFresh);
   controller->Reset(sensors, nullptr, sensors.q_rad);
   JointCommand command;
   RobotTrialRecorder trial;
@@ -82,7 +84,7 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
       return false;
     }
     const auto work_start = std::chrono::steady_clock::now();
-    robot.ReadSensors(sensors);
+    EXPECT_EQ(robot.ReadSensors(sensors), SensorRead::kFresh);
     controller->Update(sensors, nullptr, command);
     robot.WriteCommand(command);
     out->max_work_s = std::max(
@@ -132,7 +134,7 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
     out->fake_state = rig.Control({{"op", "state"}});
     if (out->fake_state.contains("trial")) break;
     if (!robot.WaitForFrame(0.5)) break;
-    robot.ReadSensors(sensors);
+    EXPECT_EQ(robot.ReadSensors(sensors), SensorRead::kFresh);
     controller->Update(sensors, nullptr, command);
     robot.WriteCommand(command);
   }
@@ -142,7 +144,7 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
 TEST(NaoEndToEnd, LiftRightThroughTheFakeNaoMatchesTheSimulator) {
   const TrialRequest request = LiftRightRequest();
   TrialResult sim;
-  SimError sim_error;
+  ApiError sim_error;
   ASSERT_TRUE(RunTrial(request, DefaultModelDir(), &sim, &sim_error)) << sim_error.message;
   ASSERT_TRUE(sim.fell);
   ASSERT_TRUE(sim.fall_heading_deg);
@@ -211,7 +213,7 @@ TEST(NaoLinkFaults, ServerGoneStallCorruptionAndReplay) {
   std::string error;
   ASSERT_TRUE(robot->Connect(&error)) << error;
   SensorFrame s;
-  robot->ReadSensors(s);
+  EXPECT_EQ(robot->ReadSensors(s), SensorRead::kFresh);
   const JointVector stand = s.q_rad;
   ASSERT_TRUE(Hold(*robot, stand, 0.5));
   ASSERT_EQ(robot->latest().safety, link::SafetyState::kActive);
@@ -275,7 +277,7 @@ TEST(NaoLinkFaults, BridgeKilledIsSeenAsLinkLostWithinThreeCycles) {
   std::string error;
   ASSERT_TRUE(robot.Connect(&error)) << error;
   SensorFrame s;
-  robot.ReadSensors(s);
+  EXPECT_EQ(robot.ReadSensors(s), SensorRead::kFresh);
   ASSERT_TRUE(Hold(robot, s.q_rad, 0.3));
   rig.bridge->Kill();  // SIGKILL: no goodbye
   // The closed socket is noticed at once; a silent bridge (stall above) within 2.5 cycles.

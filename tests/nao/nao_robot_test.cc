@@ -22,7 +22,7 @@ struct NaoBackendState {
 class RecordingNao final : public RobotInterface {
  public:
   explicit RecordingNao(NaoBackendState* s) : s_(s) {}
-  void ReadSensors(SensorFrame& out) override { s_->robot->ReadSensors(out); }
+  SensorRead ReadSensors(SensorFrame& out) override { return s_->robot->ReadSensors(out); }
   void WriteCommand(const JointCommand& c) override {
     s_->last = c;
     s_->has_last = true;
@@ -89,7 +89,7 @@ TEST(NaoRobot, EmergencyStopCutsStiffnessAtTheRobot) {
   ASSERT_TRUE(robot.Connect(&error)) << error;
   JointCommand hold;
   SensorFrame s;
-  robot.ReadSensors(s);
+  EXPECT_EQ(robot.ReadSensors(s), SensorRead::kFresh);
   hold.q_target_rad = s.q_rad;
   for (int i = 0; i < 10; ++i) {
     ASSERT_TRUE(robot.WaitForFrame(0.5));
