@@ -62,10 +62,15 @@ function(safefall_library name)
   target_compile_definitions(${name} PUBLIC SAFEFALL_VERSION="${PROJECT_VERSION}")
 endfunction()
 
-# Layers (docs/architecture.md *Layers*). controller/ never links Beast.
+# Layers (docs/architecture.md *Layers*; tests/CMakeLists.txt `layering` checks the includes).
+# controller/ never links Beast. The interface every backend and the solver share is header-only:
+# controller/robot_interface.h, joint_speed_limits.h, profile.h, heading.h.
+add_library(safefall_interface INTERFACE)
+target_include_directories(safefall_interface INTERFACE ${CMAKE_SOURCE_DIR})
+target_link_libraries(safefall_interface INTERFACE Eigen3::Eigen)
 safefall_library(safefall_solver DIRS controller/solver
-  LIBS mujoco::mujoco Eigen3::Eigen)
-safefall_library(safefall_controller DIRS controller controller/estimation controller/fall
+  LIBS safefall_interface mujoco::mujoco Eigen3::Eigen)
+safefall_library(safefall_controller DIRS controller/estimation controller/fall
   LIBS safefall_solver)
 # The per-tick numeric kernels (fixed-size Eigen: kinematics, Jacobians, IK, the fall predictor)
 # gain from -O3's unrolling and vectorisation (docs/performance.md); the rest stays at the build
@@ -79,10 +84,16 @@ configure_file("${CMAKE_SOURCE_DIR}/server/common/build_paths.cc.in"
   "${CMAKE_BINARY_DIR}/generated/build_paths.cc" @ONLY)
 add_library(safefall_paths STATIC "${CMAKE_BINARY_DIR}/generated/build_paths.cc")
 target_include_directories(safefall_paths PUBLIC ${CMAKE_SOURCE_DIR})
+# The backend seam: what the live session needs from any robot (server/backend/live_backend.h).
+safefall_library(safefall_backend DIRS server/backend
+  LIBS safefall_controller)
 safefall_library(safefall_sim DIRS server/sim
-  LIBS safefall_controller safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
+  LIBS safefall_backend safefall_paths nlohmann_json::nlohmann_json Threads::Threads)
 safefall_library(safefall_session DIRS server/session
   LIBS safefall_sim SQLite::SQLite3)
+# The real-robot backend: link protocol, NaoRobot, the fake NAO (server/nao).
+safefall_library(safefall_nao DIRS server/nao
+  LIBS safefall_session)
 safefall_library(safefall_api DIRS server/api
   LIBS safefall_session Boost::boost)
 # The OpenAPI document (GET /api/v1/openapi.json) is kept once, as JSON; the build embeds it.
@@ -99,7 +110,7 @@ list(REMOVE_ITEM app_srcs "${CMAKE_SOURCE_DIR}/server/app/main.cc")
 add_library(safefall_app STATIC ${app_srcs})
 target_include_directories(safefall_app PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(safefall_app PRIVATE ${SAFEFALL_WARNINGS})
-target_link_libraries(safefall_app PUBLIC safefall_api)
+target_link_libraries(safefall_app PUBLIC safefall_api safefall_nao)
 add_executable(safefall server/app/main.cc)
 target_compile_options(safefall PRIVATE ${SAFEFALL_WARNINGS})
 target_link_libraries(safefall PRIVATE safefall_app)

@@ -83,7 +83,7 @@ void BM_Trial(benchmark::State& state, const char* strategy) {
   long steps = 0;
   for (auto _ : state) {
     TrialResult result;
-    SimError err;
+    ApiError err;
     if (!RunTrialOn(*sim, request, &result, &err)) {
       state.SkipWithError(err.message.c_str());
       return;
@@ -178,7 +178,7 @@ void BM_TrialVsReplay(benchmark::State& state, const char* strategy) {
   InputTrace trace;
   {
     TrialResult result;
-    SimError err;
+    ApiError err;
     g_trace = &trace;
     mjcb_control = RecordStepInputs;
     const bool ok = RunTrialOn(*sim, request, &result, &err);
@@ -203,7 +203,7 @@ void BM_TrialVsReplay(benchmark::State& state, const char* strategy) {
   std::vector<double> ratios;
   for (auto _ : state) {
     TrialResult result;
-    SimError err;
+    ApiError err;
     const double t0 = ThreadCpuSeconds();
     if (!RunTrialOn(*sim, request, &result, &err)) {
       state.SkipWithError(err.message.c_str());
@@ -237,19 +237,21 @@ SAFEFALL_TRIAL_BENCH(step_right_is, "step_right+is");
 SAFEFALL_TRIAL_BENCH(auto, "auto");
 
 // One controller tick on a standing robot (balancing: estimate + detect).
-// `with_truth`: the oracle estimator (ground-truth torso pose, the simulation's default) or the
-// hardware path (IMU attitude + anchor foot, Eq. 10–13).
+// `with_truth`: the OracleEstimator (ground-truth torso pose, the simulation's default) or the
+// ImuFsrEstimator (IMU attitude + anchor foot, Eq. 10–13, the nao_hardware profile's).
 void ControllerTick(benchmark::State& state, bool with_truth) {
   MujocoWorld world(Scene());
   world.ResetToKeyframe(world.scene().KeyframeOf("stand"));
   SimRobot robot(world, Profile::Ideal(), 1);
   std::string error;
-  auto controller = FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error);
+  auto controller =
+      FallController::Create(std::string(DefaultModelDir()) + "/nao.xml", &error,
+                             with_truth ? EstimatorKind::kOracle : EstimatorKind::kImuFsr);
   if (!controller) std::abort();
   SensorFrame sensors;
   GroundTruth truth;
   JointCommand command;
-  robot.ReadSensors(sensors);
+  (void)robot.ReadSensors(sensors);  // the simulated robot is always read
   robot.ReadGroundTruth(truth);
   const GroundTruth* t = with_truth ? &truth : nullptr;
   controller->Reset(sensors, t, sensors.q_rad);

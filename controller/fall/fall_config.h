@@ -2,6 +2,8 @@
 // `/api/v1/controller` and the snapshot's `controller` block).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string_view>
 
@@ -9,31 +11,20 @@ namespace safefall {
 
 enum class SupportAction { kNone, kLiftLeft, kLiftRight, kStepLeft, kStepRight, kAuto };
 
+// The API's names of the enums, in enum order: the one list the parsers, the encoders and
+// the docs' tests read (issue 12, defect 7).
+inline constexpr std::array<std::string_view, 6> kSupportActionNames = {
+    "none", "lift_left", "lift_right", "step_left", "step_right", "auto"};
+
 inline constexpr std::string_view SupportActionName(SupportAction a) {
-  switch (a) {
-    case SupportAction::kNone:
-      return "none";
-    case SupportAction::kLiftLeft:
-      return "lift_left";
-    case SupportAction::kLiftRight:
-      return "lift_right";
-    case SupportAction::kStepLeft:
-      return "step_left";
-    case SupportAction::kStepRight:
-      return "step_right";
-    case SupportAction::kAuto:
-      return "auto";
-  }
-  return "none";
+  return kSupportActionNames[static_cast<std::size_t>(a)];
 }
 
 // Returns false for an unknown name.
 [[nodiscard]] inline bool SupportActionFromName(std::string_view name, SupportAction& out) {
-  for (SupportAction a :
-       {SupportAction::kNone, SupportAction::kLiftLeft, SupportAction::kLiftRight,
-        SupportAction::kStepLeft, SupportAction::kStepRight, SupportAction::kAuto}) {
-    if (SupportActionName(a) == name) {
-      out = a;
+  for (std::size_t i = 0; i < kSupportActionNames.size(); ++i) {
+    if (kSupportActionNames[i] == name) {
+      out = static_cast<SupportAction>(i);
       return true;
     }
   }
@@ -50,19 +41,26 @@ struct FallControllerConfig {
 
 enum class FallPhase { kBalancing, kFalling, kActing, kFallen };
 
+inline constexpr std::array<std::string_view, 4> kFallPhaseNames = {"balancing", "falling",
+                                                                    "acting", "fallen"};
+
 inline constexpr std::string_view FallPhaseName(FallPhase p) {
-  switch (p) {
-    case FallPhase::kBalancing:
-      return "balancing";
-    case FallPhase::kFalling:
-      return "falling";
-    case FallPhase::kActing:
-      return "acting";
-    case FallPhase::kFallen:
-      return "fallen";
-  }
-  return "balancing";
+  return kFallPhaseNames[static_cast<std::size_t>(p)];
 }
+
+// One candidate the planner weighed at the trigger: the best of its action kind (a step stands
+// for the best of its foot's step zone), with or without inertia shaping.
+struct PlanCandidate {
+  SupportAction action = SupportAction::kNone;
+  bool shaping = false;
+  bool valid = false;   // the action was possible (a foot to stand on)
+  bool trusted = true;  // its prediction can be relied on (docs/controller.md)
+  double predicted_heading_deg = 0.0;
+  double clearance_m = 0.0;  // robust clearance from the objects (+inf without objects)
+  double score = 0.0;        // larger is better
+  bool chosen = false;
+};
+inline constexpr int kMaxPlanCandidates = 10;  // {none, lift ×2, step ×2} × {-, shaping}
 
 // What the controller publishes each tick.
 struct FallStatus {
@@ -72,6 +70,11 @@ struct FallStatus {
   std::optional<double> default_heading_deg;         // with no action
   std::optional<double> time_to_fall_s;
   std::optional<double> trigger_time_s;
+  bool shaping_used = false;          // inertia shaping runs (chosen by auto or requested)
+  std::optional<double> clearance_m;  // chosen action's predicted clearance (objects only)
+  bool no_safe_action = false;        // objects: no candidate avoids every object
+  int candidate_count = 0;            // entries of `candidates` (auto at the trigger)
+  std::array<PlanCandidate, kMaxPlanCandidates> candidates{};
 };
 
 }  // namespace safefall

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <span>
 
-#include "controller/estimation/oracle_estimator.h"
 #include "controller/heading.h"
 #include "controller/solver/inertia.h"
 #include "controller/solver/kinematics.h"
@@ -22,19 +21,26 @@
 namespace safefall {
 
 struct FallController::Impl {
-  explicit Impl(std::shared_ptr<const RobotModel> m)
+  Impl(std::shared_ptr<const RobotModel> m, EstimatorKind kind)
       : model(std::move(m)),
-        estimator(std::make_unique<OracleEstimator>(model)),
+        estimator(MakeEstimator(kind, model)),
         data(*model),
         predictor(params.predictor),
         planner(*model, predictor, params.planner),
         swing(*model, params.swing),
         shaper(*model, params.shaper) {}
 
-  void Rebuild() {
+  // The stateless part of the configuration: safe at any time.
+  void ApplyDetectorConfig() {
     FallDetectorConfig d = params.detector;
     d.trigger_lean_rad = config.trigger_lean_deg / kDegPerRad;
     detector.SetConfig(d);
+  }
+  // The parts built from params; replacing them mid-action would stop the swing (issue 12,
+  // defect 1), so it happens only while balancing.
+  void Rebuild() {
+    ApplyDetectorConfig();
+    rebuild_pending = false;
     predictor = FallPredictor(params.predictor);
     planner = SupportPlanner(*model, predictor, params.planner);
     swing = SwingLegTask(*model, params.swing);
@@ -78,6 +84,33 @@ struct FallController::Impl {
     return in;
   }
 
+  // What inertia shaping toward `azimuth` will do (the planner's shaped candidates): per stance
+  // foot, the shaper's CoM velocity relative to that foot at the trigger (its rates clamped to
+  // the joint speeds), integrated over the inertia error's decay, and the inertia it reaches.
+  ShapingEffect PredictShaping(double azimuth_rad, double time_to_fall_s) {
+    ShapingEffect e;
+    e.valid = true;
+    e.azimuth_rad = azimuth_rad;
+    const Eigen::Matrix3d R_W_T = state.R_W_torso.toRotationMatrix();
+    const double k = std::max(params.shaper.gain_1_s, 1e-3);
+    const double reached = 1.0 - std::exp(-k * std::max(time_to_fall_s, 0.0));
+    for (Side stance : {Side::kLeft, Side::kRight}) {
+      CoordVector rates = shaper.Rates(data, R_W_T, stance, azimuth_rad, nullptr);
+      for (int c = 0; c < kNumCoords; ++c) {
+        const double limit = model->Limit(model->CoordJoints()[c]).speed_rad_s;
+        rates[c] = std::clamp(rates[c], -limit, limit);
+      }
+      const Eigen::Vector3d v_W =
+          R_W_T * (ComputeComJacobian(*model, data, RootAtFoot(stance)) * rates);
+      Eigen::Vector3d dp = v_W * (reached / k * params.planner.shaping_com_gain);
+      dp.z() = 0.0;  // the fallen-height test stays on the measured CoM height
+      e.dp_W_com[Index(stance)] = dp;
+    }
+    const Eigen::Matrix3d I_W = RotateInertia(R_W_T, CentroidalInertia_T(data));
+    e.I_W_com = I_W + reached * (shaper.DesiredInertia_W(I_W, azimuth_rad) - I_W);
+    return e;
+  }
+
   void OnTrigger() {
     status.trigger_time_s = state.time_s;
     PlannerInput in;
@@ -88,22 +121,32 @@ struct FallController::Impl {
     in.target_heading_deg = config.target_heading_deg;
     in.objects = &objects;
     EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);  // the planner's input
-    plan = planner.Plan(config.support_action, in, data);
+    // Desired fall direction for inertia shaping: the target, else the safest heading.
+    std::optional<double> shaping_heading = config.target_heading_deg;
+    if (!shaping_heading) shaping_heading = planner.SafestHeading_deg(in);
+    const bool auto_mode = config.support_action == SupportAction::kAuto;
+    if (shaping_heading && (config.inertia_shaping || auto_mode)) {
+      in.shaping = PredictShaping(AzimuthRadFromHeadingDeg(*shaping_heading),
+                                  in.default_prediction.time_to_fall_s);
+    }
+    CandidateSummaries candidates;
+    plan = planner.Plan(config.support_action, in, data, config.inertia_shaping, &candidates);
     status.action_used = plan.action;
     status.default_heading_deg = in.default_prediction.heading_deg;
     status.predicted_heading_deg = plan.prediction.heading_deg;
     status.time_to_fall_s = plan.prediction.time_to_fall_s;
-    // Desired fall direction for inertia shaping.
-    shaping_azimuth.reset();
-    if (config.inertia_shaping) {
-      if (config.target_heading_deg) {
-        shaping_azimuth = AzimuthRadFromHeadingDeg(*config.target_heading_deg);
-      } else if (auto safest = planner.SafestHeading_deg(in)) {
-        if (planner.Clearance_deg(plan.prediction.heading_deg, in) <
-            params.shaping_min_clearance_deg)
-          shaping_azimuth = AzimuthRadFromHeadingDeg(*safest);
-      }
+    status.candidate_count = 0;
+    for (const PlanCandidate& c : candidates) {
+      if (c.valid) status.candidates[status.candidate_count++] = c;
     }
+    const bool have_objects = !objects.empty();
+    status.clearance_m.reset();
+    if (have_objects) status.clearance_m = plan.clearance_m;
+    status.no_safe_action = have_objects && !config.target_heading_deg && plan.clearance_m < 0.0;
+    shaping_azimuth.reset();
+    if (shaping_heading && (plan.shaping || config.inertia_shaping))
+      shaping_azimuth = AzimuthRadFromHeadingDeg(*shaping_heading);
+    status.shaping_used = shaping_azimuth.has_value();
   }
 
   Side StanceSide() const {
@@ -163,16 +206,17 @@ struct FallController::Impl {
   Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
   double last_time_s = 0.0;
   FallTrigger last_trigger = FallTrigger::kNone;
+  bool rebuild_pending = false;
 };
 
 std::unique_ptr<FallController> FallController::Create(const std::string& robot_mjcf_path,
-                                                       std::string* error) {
+                                                       std::string* error, EstimatorKind kind) {
   RobotModelLoad load = RobotModel::Load(robot_mjcf_path);
   if (!load) {
     if (error) *error = load.error;
     return nullptr;
   }
-  auto impl = std::make_unique<Impl>(load.model);
+  auto impl = std::make_unique<Impl>(load.model, kind);
   impl->Rebuild();
   return std::unique_ptr<FallController>(new FallController(std::move(impl)));
 }
@@ -180,13 +224,22 @@ std::unique_ptr<FallController> FallController::Create(const std::string& robot_
 FallController::FallController(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 FallController::~FallController() = default;
 
+void FallController::SetEstimator(std::unique_ptr<Estimator> estimator) {
+  impl_->estimator = std::move(estimator);
+}
+std::shared_ptr<const RobotModel> FallController::model() const { return impl_->model; }
+
 void FallController::SetConfig(const FallControllerConfig& config) {
   impl_->config = config;
-  impl_->Rebuild();
+  impl_->ApplyDetectorConfig();
 }
 void FallController::SetParams(const FallControllerParams& params) {
   impl_->params = params;
-  impl_->Rebuild();
+  if (impl_->status.phase == FallPhase::kBalancing) {
+    impl_->Rebuild();
+  } else {
+    impl_->rebuild_pending = true;
+  }
 }
 const FallControllerParams& FallController::params() const { return impl_->params; }
 const SupportPlan& FallController::plan() const { return impl_->plan; }
@@ -198,6 +251,7 @@ void FallController::SetObjects(const std::vector<AvoidObject>& objects) {
 void FallController::Reset(const SensorFrame& sensors, const GroundTruth* truth,
                            const JointVector& q_hold_rad) {
   Impl& s = *impl_;
+  if (s.rebuild_pending) s.Rebuild();
   s.q_hold_rad = q_hold_rad;
   s.q_cmd = q_hold_rad;
   s.status = FallStatus{};

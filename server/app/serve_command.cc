@@ -1,5 +1,6 @@
 // `safefall serve`: the live simulation (LiveSession loop thread), the headless trial workers
 // (TrialRunner) and the HTTP/WebSocket API (ApiServer, on this thread) until SIGINT/SIGTERM.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "server/api/api_service.h"
 #include "server/api/json_codec.h"
 #include "server/api/security.h"
+#include "server/app/backend_registry.h"
 #include "server/app/commands.h"
 #include "server/common/build_paths.h"
 #include "server/session/live_session.h"
@@ -32,7 +34,7 @@ constexpr const char* kServeUsage =
     "  --token T           require 'Authorization: Bearer T' on POST/PUT and ?token=T on the "
     "WebSocket\n"
     "  --web-root DIR      static files of the viewer (default: the source tree's web/)\n"
-    "  --backend NAME      sim (default); nao and fake_nao are not available in this build\n"
+    "  --backend NAME      the live backend: sim (default; docs/architecture.md lists the others)\n"
     "  --profile NAME      ideal (default) or nao_hardware\n"
     "  --max-trials N      trial results kept, most recent first (default 100)\n"
     "  --data DIR          where trial results are kept across restarts (SQLite, DIR/trials.db;\n"
@@ -43,7 +45,9 @@ constexpr const char* kServeUsage =
     "  --model-dir DIR     directory with scene.xml and nao.xml (default: models/nao)\n"
     "  --objects JSON|none objects of the live scene, e.g. '[{\"name\":\"vase\",\"x_m\":0.35,"
     "\"y_m\":0,\"radius_m\":0.06}]'\n"
-    "                      (default: one cylinder 'object0' 0.35 m in front of the robot)\n"
+    "                      (default: none; place them in the viewer or with PUT /api/v1/objects)\n"
+    "  --demo-scene        the paper's Fig. 1 scene: one cylinder 'vase' 0.35 m in front of the\n"
+    "                      robot (same as --objects with that object)\n"
     "  --paused            start with the simulation paused\n"
     "  --max-connections N connections held at once, HTTP and WebSocket (default 256; 503 "
     "beyond)\n"
@@ -52,8 +56,10 @@ constexpr const char* kServeUsage =
     "  --header-timeout S  seconds for a request line + headers to arrive (default 5)\n"
     "  -h, --help          this text\n";
 
-constexpr const char* kDefaultObjects =
-    R"({"objects":[{"name":"object0","x_m":0.35,"y_m":0.0,"radius_m":0.06,"height_m":0.3}]})";
+constexpr const char* kNoObjects = R"({"objects":[]})";
+// The paper's Fig. 1: an object right in front of a robot pushed from behind.
+constexpr const char* kDemoSceneObjects =
+    R"({"objects":[{"name":"vase","x_m":0.35,"y_m":0.0,"radius_m":0.06,"height_m":0.3}]})";
 
 int UsageError(const std::string& message) {
   std::fprintf(stderr, "safefall serve: %s\n(see safefall serve --help)\n", message.c_str());
@@ -78,7 +84,7 @@ int RunServeCommand(int argc, char** argv) {
   std::string backend = "sim";
   std::string profile_name = "ideal";
   std::string model_dir = DefaultModelDir();
-  std::string objects_text = kDefaultObjects;
+  std::string objects_text = kNoObjects;
   long max_trials = static_cast<long>(TrialStore::kDefaultCapacity);
   long trial_workers = 1;
   bool paused = false;
@@ -93,6 +99,10 @@ int RunServeCommand(int argc, char** argv) {
     }
     if (arg == "--paused") {
       paused = true;
+      continue;
+    }
+    if (arg == "--demo-scene") {
+      objects_text = kDemoSceneObjects;
       continue;
     }
     // Every other option takes a value: "--name value" or "--name=value".
@@ -155,17 +165,21 @@ int RunServeCommand(int argc, char** argv) {
     } else if (name == "--model-dir") {
       model_dir = value;
     } else if (name == "--objects") {
-      objects_text = value == "none" ? std::string(R"({"objects":[]})")
-                                     : std::string(R"({"objects":)") + value + "}";
+      objects_text =
+          value == "none" ? std::string(kNoObjects) : std::string(R"({"objects":)") + value + "}";
     } else {
       return UsageError("unknown option '" + name + "'");
     }
   }
 
-  if (backend == "nao" || backend == "fake_nao") {
-    return UsageError("--backend " + backend + " is not available in this build");
+  {
+    const std::vector<std::string> names = BackendNames();
+    if (std::find(names.begin(), names.end(), backend) == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      return UsageError("--backend must be one of: " + list + " (not '" + backend + "')");
+    }
   }
-  if (backend != "sim") return UsageError("--backend must be sim, nao or fake_nao");
   Profile profile;
   if (!Profile::FromName(profile_name, profile)) {
     return UsageError("--profile must be ideal or nao_hardware");
@@ -203,28 +217,27 @@ int RunServeCommand(int argc, char** argv) {
                          {[](const TrialResult& r) { return DumpJson(TrialSummaryToJson(r)); },
                           [](const TrialResult& r) { return DumpJson(ToJson(r)); }});
   }
-  LiveSessionOptions live_options;
-  live_options.sim.model_dir = model_dir;
-  live_options.sim.profile = profile;
-  live_options.sim.objects = objects;
-  live_options.backend = backend;
-  live_options.start_paused = paused;
-  std::unique_ptr<LiveSession> live = LiveSession::Create(live_options, &store, &error);
-  if (!live) {
-    std::fprintf(stderr, "safefall serve: cannot load the model from %s: %s\n", model_dir.c_str(),
-                 error.c_str());
+  BackendOptions backend_options;
+  backend_options.name = backend;
+  backend_options.model_dir = model_dir;
+  backend_options.profile = profile;
+  backend_options.objects = objects;
+  backend_options.start_paused = paused;
+  std::unique_ptr<LiveBackend> live_backend = CreateBackend(backend_options, &error);
+  if (!live_backend) {
+    std::fprintf(stderr, "safefall serve: %s\n", error.c_str());
     return 1;
   }
+  std::unique_ptr<LiveSession> live =
+      LiveSession::Create(LiveSessionOptions{}, std::move(live_backend), &store);
   TrialRunnerOptions runner_options;
   runner_options.model_dir = model_dir;
   runner_options.worker_threads = static_cast<int>(trial_workers);
   TrialRunner runner(runner_options, &store);
 
   ApiServiceOptions service_options;
-  service_options.backend = backend;
   service_options.trial_defaults.profile = profile;
   ApiService service(service_options, live.get(), &store, &runner);
-  int status = 0;
   {
     ApiServer server(server_options, &service);
     if (!server.Listen(&error)) {
@@ -242,7 +255,7 @@ int RunServeCommand(int argc, char** argv) {
     live->Stop();
   }
   std::fputs("safefall serve: stopped\n", stderr);
-  return status;
+  return 0;
 }
 
 }  // namespace safefall

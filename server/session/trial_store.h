@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "server/backend/backend_types.h"
 #include "server/session/trial_db.h"
-#include "server/sim/sim_types.h"
 
 namespace safefall {
 

@@ -4,6 +4,24 @@
 #include <cstdio>
 
 namespace safefall {
+namespace {
+
+// Mass-weighted linear velocity of the robot's body CoMs (world frame) [m/s].
+Eigen::Vector3d RobotComVelocity(const MujocoWorld& world) {
+  const mjModel* m = world.model();
+  const SceneModel& scene = world.scene();
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  double mass_kg = 0.0;
+  mjtNum vel[6];
+  for (int b = scene.robot_first_body; b < m->nbody; ++b) {
+    mj_objectVelocity(m, world.data(), mjOBJ_BODY, b, vel, 0);  // at xipos, world frame
+    momentum += m->body_mass[b] * Eigen::Vector3d(vel[3], vel[4], vel[5]);
+    mass_kg += m->body_mass[b];
+  }
+  return mass_kg > 0.0 ? Eigen::Vector3d(momentum / mass_kg) : Eigen::Vector3d::Zero();
+}
+
+}  // namespace
 
 std::string NonPhysicalReason(const MujocoWorld& world, const PhysicalBounds& b) {
   char text[160];
@@ -15,7 +33,7 @@ std::string NonPhysicalReason(const MujocoWorld& world, const PhysicalBounds& b)
                   p_W_com.y(), p_W_com.z());
     return text;
   }
-  const double speed_m_s = world.RobotComVelocity().norm();
+  const double speed_m_s = RobotComVelocity(world).norm();
   if (speed_m_s > b.max_com_speed_m_s) {
     std::snprintf(text, sizeof text, "non-physical: robot CoM speed %.1f m/s", speed_m_s);
     return text;

@@ -1,7 +1,8 @@
 // SimRobot: the MuJoCo backend of RobotInterface. Turns the world's state into the sensors a NAO
 // has (joint encoders, IMU, 8 FSRs) with the profile's noise, and turns JointCommands into
 // position-actuator targets with the NAO's joint speed limits, joint ranges and the profile's
-// command latency. Stiffness s scales the servo's error (and so its torque): ctrl = q + s·(q* − q).
+// command latency. Stiffness s scales the servo's error (and so its torque): ctrl = q + s·(q* − q);
+// the profile's torque_scale caps the torque at that fraction of the stall torque.
 //
 // Reads: MujocoWorld data. Writes: MujocoWorld ctrl. Params: Profile, seed (noise).
 #pragma once
@@ -19,7 +20,7 @@ class SimRobot final : public RobotInterface {
  public:
   SimRobot(MujocoWorld& world, const Profile& profile, std::uint64_t seed);
 
-  void ReadSensors(SensorFrame& out) override;
+  [[nodiscard]] SensorRead ReadSensors(SensorFrame& out) override;
   void WriteCommand(const JointCommand& command) override;
   Capabilities GetCapabilities() const override;
   bool ReadGroundTruth(GroundTruth& out) override;
@@ -50,6 +51,7 @@ class SimRobot final : public RobotInterface {
   JointVector applied_target_rad_{};
   JointVector stiffness_{};
   double yaw_bias_rad_ = 0.0;
+  std::uint64_t sequence_ = 0;
 };
 
 }  // namespace safefall

@@ -1,13 +1,16 @@
 #include "server/sim/simulation.h"
 
 #include <cmath>
+#include <cstdio>
 
+#include "controller/estimation/make_estimator.h"
 #include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
+#include "server/backend/control_loop.h"
+#include "server/sim/mujoco_witness.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/physical_guard.h"
 #include "server/sim/sim_robot.h"
-#include "server/sim/trial_recorder.h"
 
 namespace safefall {
 
@@ -17,34 +20,26 @@ struct Simulation::Impl {
   std::unique_ptr<MujocoWorld> world;
   std::unique_ptr<SimRobot> robot;
   std::unique_ptr<FallController> controller;
-  std::optional<TrialResult> diverged_trial;  // a trial ended by divergence, until taken
-  std::string pose = "stand";
+  std::string pose{kPoseNames[0]};
   std::uint64_t seed = 0;
   JointVector q_hold_rad{};
   int steps_per_control = 1;
   int next_push_id = 1;
   double trial_max_time_s = TrialRecorderConfig{}.max_time_s;
-  TrialRecorder recorder;
   PushSpec last_push;
   std::function<void(const TrialEvent&)> sink;
-  SensorFrame sensors;
-  GroundTruth truth;
-  JointCommand command;
-  FallPhase last_phase = FallPhase::kBalancing;
+  std::unique_ptr<ControlLoop> loop;  // over robot and controller; rebuilt with the robot
 
-  void Emit(const std::string& event, const std::string& detail = {}) {
-    recorder.AddEvent(world->time_s(), event, detail);
-    if (sink) sink(TrialEvent{world->time_s(), event, detail});
-  }
-  // The physics left the plausible: the trial is marked diverged, then the world is reset
-  // (the live session announces that reset with its cause).
+  // The physics left the plausible (MuJoCo's warning, or a state no NAO reaches): the trial in
+  // progress ends diverged (kept across the reset), sim_diverged says why, the world is reset.
   void Diverged(const std::string& why) {
-    recorder.MarkDiverged(world->time_s());
-    diverged_trial = recorder.Take();  // kept across the reset: the trial reports diverged
-    if (sink) sink(TrialEvent{world->time_s(), "sim_diverged", why});
+    loop->MarkDiverged(world->time_s());  // records "sim_diverged" in the trial
+    if (sink) sink(TrialEvent{world->time_s(), "sim_diverged", why, {}});
     ResetWorld();
+    EmitReset("sim_diverged");
   }
-  const GroundTruth* Truth() { return robot->ReadGroundTruth(truth) ? &truth : nullptr; }
+  // The clock restarted: the "reset" event with what caused it (docs/api.md *WebSocket*).
+  void EmitReset(const char* cause) { loop->Emit(world->time_s(), "reset", pose, cause); }
   void ResetWorld() {
     world->ResetToKeyframe(scene->KeyframeOf(pose));
     const mjData* d = world->data();
@@ -54,10 +49,7 @@ struct Simulation::Impl {
     }
     q_hold_rad[kRHipYawPitch] = q_hold_rad[kLHipYawPitch];
     robot->Reset(seed, q_hold_rad);
-    robot->ReadSensors(sensors);
-    controller->Reset(sensors, Truth(), q_hold_rad);
-    last_phase = FallPhase::kBalancing;
-    recorder = TrialRecorder{};
+    loop->Reset(q_hold_rad);
   }
   void SyncObjectsToController() {
     std::vector<AvoidObject> avoid;
@@ -72,6 +64,14 @@ struct Simulation::Impl {
     world = std::make_unique<MujocoWorld>(scene);
     options.profile = profile;
     robot = std::make_unique<SimRobot>(*world, profile, seed);
+    controller->SetEstimator(MakeEstimator(EstimatorFor(profile), controller->model()));
+    loop = std::make_unique<ControlLoop>(*robot, *controller);
+    loop->SetEventSink([this](const TrialEvent& e) {
+      if (sink) sink(e);
+    });
+    loop->SetReleasePush([this] {
+      if (world->push().active) world->EndPush();
+    });
     steps_per_control =
         std::max(1, static_cast<int>(std::lround(profile.control_period_s / world->timestep_s())));
     SyncObjectsToController();
@@ -94,37 +94,39 @@ std::unique_ptr<Simulation> Simulation::Create(const SimulationOptions& options,
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() = default;
 
-bool Simulation::Reset(const std::string& pose, std::uint64_t seed, SimError* error) {
+bool Simulation::Reset(const std::string& pose, std::uint64_t seed, ApiError* error) {
   if (impl_->scene->KeyframeOf(pose) < 0) {
-    *error = {"bad_request", "pose must be one of stand, single_support_left, single_support_right",
-              "pose"};
+    std::string names;
+    for (std::string_view n : kPoseNames) names += (names.empty() ? "" : ", ") + std::string(n);
+    *error = {"bad_request", "pose must be one of " + names, "pose"};
     return false;
   }
   impl_->pose = pose;
   impl_->seed = seed;
-  impl_->diverged_trial.reset();
+  (void)impl_->loop->TakeFinishedTrial();  // an explicit reset drops a result nobody took
   impl_->ResetWorld();
-  impl_->Emit("reset", pose);
+  impl_->EmitReset("request");
   return true;
 }
 
-bool Simulation::SetObjects(const std::vector<ObjectSpec>& objects, SimError* error) {
+bool Simulation::SetObjects(const std::vector<ObjectSpec>& objects, ApiError* error) {
   std::string message;
   if (!impl_->Rebuild(objects, impl_->options.profile, &message)) {
     *error = {"bad_request", message, "objects"};
     return false;
   }
   impl_->options.objects = objects;
+  impl_->EmitReset("objects");  // the scene was rebuilt: the robot starts over
   return true;
 }
 
-bool Simulation::SetController(const FallControllerConfig& config, SimError* /*error*/) {
+bool Simulation::SetController(const FallControllerConfig& config, ApiError* /*error*/) {
   impl_->options.controller = config;
   impl_->controller->SetConfig(config);
   return true;
 }
 
-bool Simulation::SetProfile(const Profile& profile, SimError* error) {
+bool Simulation::SetProfile(const Profile& profile, ApiError* error) {
   const double dt = impl_->world->timestep_s();
   const double ratio = profile.control_period_s / dt;
   if (!(ratio >= 1.0 - 1e-9) || std::abs(ratio - std::round(ratio)) > 1e-6) {
@@ -136,13 +138,14 @@ bool Simulation::SetProfile(const Profile& profile, SimError* error) {
   }
   std::string message;
   if (!impl_->Rebuild(impl_->options.objects, profile, &message)) {
-    *error = {"bad_request", message, "profile"};
+    *error = {"bad_request", "profile: the simulation could not be rebuilt: " + message, "profile"};
     return false;
   }
+  impl_->EmitReset("profile");
   return true;
 }
 
-int Simulation::Push(const PushSpec& push, SimError* error) {
+int Simulation::Push(const PushSpec& push, ApiError* error) {
   Impl& s = *impl_;
   const mjModel* m = s.world->model();
   const int body = mj_name2id(m, mjOBJ_BODY, push.body.c_str());
@@ -166,30 +169,13 @@ int Simulation::Push(const PushSpec& push, SimError* error) {
   request.seed = s.seed;
   TrialRecorderConfig rc;
   rc.max_time_s = s.trial_max_time_s;
-  s.recorder.Start(*s.world, request, rc);  // records "push_started" in the trial
-  if (s.sink) s.sink(TrialEvent{s.world->time_s(), "push_started", {}});
+  s.loop->StartTrial(MujocoWitness(*s.world), request, rc);  // records and emits "push_started"
   return s.next_push_id++;
 }
 
 bool Simulation::StepControl() {
   Impl& s = *impl_;
-  s.robot->ReadSensors(s.sensors);
-  s.controller->Update(s.sensors, s.Truth(), s.command);
-  s.robot->WriteCommand(s.command);
-  const FallStatus& status = s.controller->status();
-  if (status.phase != s.last_phase) {
-    if (status.phase == FallPhase::kFalling) {
-      s.Emit("fall_detected");
-      if (s.world->push().active && s.last_push.release_on_trigger) s.world->EndPush();
-    }
-    if (status.phase == FallPhase::kActing) {
-      s.Emit("action_started", std::string(SupportActionName(status.action_used)));
-    }
-    if (status.phase == FallPhase::kFallen && s.sink) {
-      s.sink(TrialEvent{s.world->time_s(), "fallen", {}});  // the trial records its own fall end
-    }
-    s.last_phase = status.phase;
-  }
+  (void)s.loop->Control();  // the simulated robot is always read
   for (int i = 0; i < s.steps_per_control; ++i) {
     s.robot->ApplyDueCommands();
     if (!s.world->Step()) {
@@ -202,11 +188,7 @@ bool Simulation::StepControl() {
     s.Diverged(why);
     return false;
   }
-  const bool was_active = s.recorder.active();
-  s.recorder.Tick(*s.world, s.controller->state(), status, s.world->push().active);
-  if (was_active && s.recorder.finished() && s.sink) {
-    s.sink(TrialEvent{s.world->time_s(), "trial_done", {}});
-  }
+  s.loop->Record(MujocoWitness(*s.world), s.world->push().active);
   return true;
 }
 
@@ -227,15 +209,10 @@ const FallControllerConfig& Simulation::controller_config() const {
 const std::vector<ObjectSpec>& Simulation::objects() const { return impl_->scene->objects; }
 const Profile& Simulation::profile() const { return impl_->options.profile; }
 const std::string& Simulation::pose() const { return impl_->pose; }
-bool Simulation::TrialActive() const { return impl_->recorder.active(); }
-bool Simulation::TrialFinished() const {
-  return impl_->diverged_trial.has_value() || impl_->recorder.finished();
-}
+bool Simulation::TrialFinished() const { return impl_->loop->TrialFinished(); }
 
 std::optional<TrialResult> Simulation::TakeFinishedTrial() {
-  std::optional<TrialResult> r = std::move(impl_->diverged_trial);
-  impl_->diverged_trial.reset();
-  if (!r) r = impl_->recorder.Take();
+  auto r = impl_->loop->TakeFinishedTrial();
   if (r) r->source = "live";
   return r;
 }
@@ -267,7 +244,7 @@ void Simulation::FillSnapshot(Snapshot& out) const {
   out.support_polygon_W.assign(state.support_polygon_W.begin(),
                                state.support_polygon_W.begin() + state.support_polygon_size);
   out.lean_deg = state.lean_rad * kDegPerRad;
-  for (int f = 0; f < kNumFsrs; ++f) out.fsr_N[f] = s.sensors.fsr_N[f];
+  for (int f = 0; f < kNumFsrs; ++f) out.fsr_N[f] = s.loop->sensors().fsr_N[f];
   out.controller_config = s.options.controller;
   out.controller_status = s.controller->status();
   out.objects = s.scene->objects;
@@ -282,9 +259,9 @@ void Simulation::FillSnapshot(Snapshot& out) const {
   }
 }
 
-Simulation::ModelInfo Simulation::DescribeModel() const {
+ModelDescription Simulation::DescribeModel() const {
   const mjModel* m = impl_->world->model();
-  ModelInfo info;
+  ModelDescription info;
   auto name_of = [m](int type, int id) {
     const char* n = mj_id2name(m, type, id);
     return std::string(n ? n : "");

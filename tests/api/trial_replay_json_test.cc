@@ -14,7 +14,7 @@ TEST(TrialReplayJson, FramesAndPredictedTimeAreEncoded) {
   request.push.force_N = 20;
   request.push.duration_s = 0.3;
   TrialResult result;
-  SimError error;
+  ApiError error;
   ASSERT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   const nlohmann::json j = ToJson(result);
   ASSERT_TRUE(j["frames"].is_array());
@@ -34,7 +34,7 @@ TEST(TrialReplayJson, ModelGeomsAreNamed) {
   std::string message;
   auto sim = Simulation::Create(options, &message);
   ASSERT_TRUE(sim) << message;
-  const nlohmann::json model = ToJson(sim->DescribeModel(), sim->objects());
+  const nlohmann::json model = ToJson(sim->DescribeModel(), sim->objects(), BackendCapabilities{});
   bool floor = false, sole = false, vase = false;
   for (const auto& g : model["geoms"]) {
     floor |= g["name"] == "floor";

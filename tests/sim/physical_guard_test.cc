@@ -59,7 +59,7 @@ TEST(PhysicalGuard, AFlingingPushIsDivergenceAndTheTrialSaysSo) {
   PushSpec push;
   push.force_N = 5000;  // 20× what the API accepts
   push.duration_s = 2.0;
-  SimError serr;
+  ApiError serr;
   ASSERT_GT(sim->Push(push, &serr), 0);
   bool diverged = false;
   for (int i = 0; i < 4000 && !sim->TrialFinished(); ++i) {
@@ -76,6 +76,11 @@ TEST(PhysicalGuard, AFlingingPushIsDivergenceAndTheTrialSaysSo) {
   EXPECT_TRUE(diverged_event->detail.rfind("non-physical", 0) == 0 ||
               diverged_event->detail.rfind("physics", 0) == 0)
       << diverged_event->detail;
+  // The reset that follows is announced with its cause.
+  const auto reset_event = std::find_if(diverged_event, events.end(), [](const TrialEvent& e) {
+    return e.event == "reset" && e.cause == "sim_diverged";
+  });
+  EXPECT_NE(reset_event, events.end());
   // Reset: the robot stands at the origin again and the next step is fine.
   Snapshot s;
   sim->FillSnapshot(s);

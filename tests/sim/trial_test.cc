@@ -16,7 +16,7 @@ namespace {
 
 TrialResult RunOrFail(const TrialRequest& request) {
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   return result;
 }
@@ -96,11 +96,30 @@ TEST(Trial, ShortTimeBoundEndsTheTrialAsNotFallen) {
   EXPECT_NEAR(*r.fall_end_time_s, 0.2, 0.002);
 }
 
+// Defect 3 (issue 12): Profile::torque_scale acts. With a tenth of the stall torque the servos
+// cannot hold the legs against a push the full-torque robot survives or falls from differently;
+// before the fix both trials were identical.
+TEST(Trial, TorqueScaleLimitsTheServos) {
+  TrialRequest full = PushFrom(0.0);
+  TrialRequest weak = full;
+  weak.profile.torque_scale = 0.1;
+  TrialResult a, b;
+  ApiError error;
+  ASSERT_TRUE(RunTrial(full, DefaultModelDir(), &a, &error)) << error.message;
+  ASSERT_TRUE(RunTrial(weak, DefaultModelDir(), &b, &error)) << error.message;
+  ASSERT_FALSE(a.com_track.empty());
+  ASSERT_FALSE(b.com_track.empty());
+  const std::size_t n = std::min(a.com_track.size(), b.com_track.size()) - 1;
+  EXPECT_GT((a.com_track[n].p_W_com - b.com_track[n].p_W_com).norm(), 0.005)
+      << "the same CoM track at 10 % and 100 % torque";
+  EXPECT_TRUE(b.fell);  // a tenth of the torque cannot hold the robot up
+}
+
 TEST(Trial, UnknownPoseIsRejected) {
   TrialRequest req = PushFrom(0.0);
   req.pose = "handstand";
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_FALSE(RunTrial(req, DefaultModelDir(), &result, &error));
   EXPECT_EQ(error.field, "pose");
 }
@@ -109,14 +128,14 @@ TEST(Trial, UnknownBodyIsRejected) {
   TrialRequest req = PushFrom(0.0);
   req.push.body = "tail";
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_FALSE(RunTrial(req, DefaultModelDir(), &result, &error));
   EXPECT_EQ(error.code, "not_found");
 }
 
 TEST(Trial, MissingModelReportsMujocoError) {
   TrialResult result;
-  SimError error;
+  ApiError error;
   EXPECT_FALSE(RunTrial(PushFrom(0.0), "/nonexistent", &result, &error));
   EXPECT_NE(error.message.find("/nonexistent"), std::string::npos);
 }
@@ -152,14 +171,16 @@ TEST(Simulation, LivePushYieldsATrialResult) {
   PushSpec push;
   push.force_N = 20;
   push.duration_s = 0.3;
-  SimError serr;
+  ApiError serr;
   ASSERT_GT(sim->Push(push, &serr), 0);
   for (int i = 0; i < 4000 && !sim->TrialFinished(); ++i) sim->StepControl();
   auto r = sim->TakeFinishedTrial();
   ASSERT_TRUE(r);
   EXPECT_EQ(r->source, "live");
   EXPECT_TRUE(r->fell);
-  EXPECT_NE(std::find(events.begin(), events.end(), "trial_done"), events.end());
+  // One emitter per event: "trial_done" is the session's (when it stores the trial), not the
+  // simulation's.
+  EXPECT_EQ(std::find(events.begin(), events.end(), "trial_done"), events.end());
   EXPECT_EQ(std::count(events.begin(), events.end(), "push_started"), 1);
   EXPECT_EQ(std::count_if(r->events.begin(), r->events.end(),
                           [](const TrialEvent& e) { return e.event == "push_started"; }),
