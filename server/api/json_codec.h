@@ -4,7 +4,7 @@
 //
 // Implemented in json_parse.cc (the parsers) and json_encode.cc (the encoders).
 //
-// Reads: request bodies (nlohmann::json objects). Writes: the sim_types structs, or an ApiError
+// Reads: request bodies (nlohmann::json objects). Writes: the backend_types structs, or an ApiError
 // naming the offending field. Parameters: ValidationLimits (the documented ranges).
 //
 // Validation rules (all parsers): the body must be a JSON object; unknown fields are rejected;
@@ -36,6 +36,8 @@ struct ValidationLimits {
   double max_abs_heading_deg = 180.0;
   double min_push_height_m = 0.0;  // exclusive
   double max_push_height_m = 1.0;
+  double max_rod_speed_mps = 2.0;  // actuator push: (0, 2] m/s
+  double max_rod_stroke_m = 0.5;   // actuator push: (0, 0.5] m
   double min_speed = 0.05;
   double max_speed = 20.0;
   int max_step_count = 10000;

@@ -79,11 +79,17 @@ nlohmann::json ToJson(const Profile& p) {
 }
 
 nlohmann::json ToJson(const PushSpec& p) {
-  json j{{"heading_deg", p.heading_deg},
-         {"force_N", p.force_N},
+  json j{{"kind", p.kind},
+         {"heading_deg", p.heading_deg},
          {"duration_s", p.duration_s},
          {"body", p.body},
          {"release_on_trigger", p.release_on_trigger}};
+  if (p.IsActuator()) {
+    j["speed_mps"] = p.speed_mps;
+    j["stroke_m"] = p.stroke_m;
+  } else {
+    j["force_N"] = p.force_N;
+  }
   if (p.height_m) j["height_m"] = *p.height_m;
   return j;
 }
@@ -161,9 +167,11 @@ nlohmann::json ToJson(const Snapshot& s) {
   json push = nullptr;
   if (s.push) {
     push = json{{"active", s.push->active},
+                {"kind", s.push->kind},
                 {"heading_deg", Round(s.push->heading_deg)},
                 {"force_N", Round(s.push->force_N, kRoundForce)},
                 {"p_W_application", Vec3(s.push->p_W_application)}};
+    if (s.push->kind == "actuator") push["speed_mps"] = Round(s.push->speed_mps);
   }
   return json{{"time_s", Round(s.time_s)},
               {"paused", s.paused},

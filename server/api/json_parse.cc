@@ -149,21 +149,47 @@ bool Missing(const Path& path, ApiError* error) {
 
 bool ParsePushAt(const json& j, const Path& path, PushSpec* out, ApiError* error) {
   if (!RequireObject(j, path, error)) return false;
-  if (!RejectUnknown(
-          j, path,
-          {"heading_deg", "force_N", "duration_s", "body", "height_m", "release_on_trigger"},
-          error)) {
+  if (!RejectUnknown(j, path,
+                     {"kind", "heading_deg", "force_N", "duration_s", "body", "height_m",
+                      "release_on_trigger", "speed_mps", "stroke_m"},
+                     error)) {
     return false;
   }
   PushSpec p;
   const json* v;
+  if ((v = Find(j, "kind")) && !ReadEnum(*v, path.Child("kind"), kPushKinds, &p.kind, error)) {
+    return false;
+  }
+  const bool actuator = p.IsActuator();
   if (!(v = Find(j, "heading_deg"))) return Missing(path.Child("heading_deg"), error);
   if (!ReadNumber(*v, path.Child("heading_deg"), -L.max_abs_heading_deg, L.max_abs_heading_deg,
                   &p.heading_deg, error)) {
     return false;
   }
-  if (!(v = Find(j, "force_N"))) return Missing(path.Child("force_N"), error);
-  if (!ReadNumber(*v, path.Child("force_N"), 0.0, L.max_force_N, &p.force_N, error)) return false;
+  // A field of the other kind is an error, not silently ignored.
+  for (const char* only : {"force_N", "speed_mps", "stroke_m"}) {
+    const bool force_field = std::string_view(only) == "force_N";
+    if (Find(j, only) && force_field == actuator) {
+      return Fail(error, path.Child(only),
+                  path.Child(only).Name() + " applies to push.kind \"" +
+                      (force_field ? "force" : "actuator") + "\" only");
+    }
+  }
+  if (actuator) {
+    if (!(v = Find(j, "speed_mps"))) return Missing(path.Child("speed_mps"), error);
+    if (!ReadNumber(*v, path.Child("speed_mps"), 0.0, L.max_rod_speed_mps, &p.speed_mps, error,
+                    /*lo_open=*/true)) {
+      return false;
+    }
+    if (!(v = Find(j, "stroke_m"))) return Missing(path.Child("stroke_m"), error);
+    if (!ReadNumber(*v, path.Child("stroke_m"), 0.0, L.max_rod_stroke_m, &p.stroke_m, error,
+                    /*lo_open=*/true)) {
+      return false;
+    }
+  } else {
+    if (!(v = Find(j, "force_N"))) return Missing(path.Child("force_N"), error);
+    if (!ReadNumber(*v, path.Child("force_N"), 0.0, L.max_force_N, &p.force_N, error)) return false;
+  }
   if (!(v = Find(j, "duration_s"))) return Missing(path.Child("duration_s"), error);
   if (!ReadNumber(*v, path.Child("duration_s"), 0.0, L.max_push_duration_s, &p.duration_s, error)) {
     return false;

@@ -43,6 +43,10 @@ constexpr const char* kSweepUsage =
     "  --objects JSON|@F   objects to avoid, as the body of PUT /api/v1/objects\n"
     "  --profile NAME      ideal (default) or nao_hardware\n"
     "  --release-on-trigger  end each push when the fall controller triggers (steady push)\n"
+    "  --actuator          push with the linear actuator's rod instead of a force\n"
+    "  --speeds LIST       rod speeds [m/s] with --actuator (default 0.1), in place of --forces\n"
+    "  --stroke M          rod stroke [m] with --actuator (default 0.2)\n"
+    "  --height M          push height above the floor [m] (default: the torso's CoM)\n"
     "  --max-time S        per-trial bound after the push [s] (default 3)\n"
     "  --random N          N random trials instead of the grid\n"
     "  --avoidance         the avoidance benchmark instead (see sweep --avoidance --help)\n"
@@ -128,6 +132,8 @@ nlohmann::json SweepLine(const SweepOutcome& o, int total, bool with_track) {
   j["pose"] = r.pose;
   j["push_heading_deg"] = r.push.heading_deg;
   j["force_N"] = r.push.force_N;
+  j["push_kind"] = r.push.kind;
+  if (r.push.IsActuator()) j["speed_mps"] = r.push.speed_mps;
   j["duration_s"] = r.push.duration_s;
   j["seed"] = r.seed;
   if (!o.ok) j["fell"] = false;
@@ -197,6 +203,16 @@ int RunSweepCommand(int argc, char** argv) {
       return 0;
     } else if (arg == "--release-on-trigger") {
       spec.release_on_trigger = true;
+    } else if (arg == "--actuator") {
+      spec.actuator = true;
+    } else if (cli::TakeValue(argc, argv, &i, "--speeds", &v, &bad, kSweep)) {
+      if (!bad && !ParseNumberList(v, "--speeds", 0.001, 2, &spec.speeds_mps)) return 2;
+    } else if (cli::TakeValue(argc, argv, &i, "--stroke", &v, &bad, kSweep)) {
+      if (bad || !cli::ParseDouble(v, "--stroke", 0.001, 0.5, &spec.stroke_m, kSweep)) return 2;
+    } else if (cli::TakeValue(argc, argv, &i, "--height", &v, &bad, kSweep)) {
+      double h;
+      if (bad || !cli::ParseDouble(v, "--height", 0.01, 1, &h, kSweep)) return 2;
+      spec.push_height_m = h;
     } else if (arg == "--with-track") {
       with_track = true;
     } else if (arg == "--quiet") {

@@ -84,13 +84,23 @@ struct SimStatus {
 inline constexpr std::array<std::string_view, 3> kPoseNames = {"stand", "single_support_left",
                                                                "single_support_right"};
 
+inline constexpr std::array<std::string_view, 2> kPushKinds = {"force", "actuator"};
+
+// A push: a force on a body ("force"), or the paper's linear actuator ("actuator"): a rod that
+// starts just off the robot on the far side of `body` (its tip kRodStartGap_m from the robot's
+// surface, aimed at the body's CoM at `height_m`) and moves toward `heading_deg` at speed_mps
+// for at most stroke_m, holds, and retracts after duration_s (or at the trigger).
 struct PushSpec {
-  double heading_deg = 0.0;  // direction the force pushes toward (0 = from behind)
-  double force_N = 0.0;
-  double duration_s = 0.0;
+  std::string kind = "force";  // "force" | "actuator"
+  double heading_deg = 0.0;    // direction the push goes toward (0 = from behind)
+  double force_N = 0.0;        // force only
+  double duration_s = 0.0;     // force: how long; actuator: how long the rod is out
   std::string body = "torso";
   std::optional<double> height_m;   // application height above the floor; default: body CoM
-  bool release_on_trigger = false;  // end the push when the fall controller triggers
+  bool release_on_trigger = false;  // end the push (retract the rod) when the controller triggers
+  double speed_mps = 0.0;           // actuator only: rod speed
+  double stroke_m = 0.0;            // actuator only: longest travel of the rod
+  bool IsActuator() const { return kind == "actuator"; }
 };
 
 struct ObjectSpec {
@@ -168,9 +178,11 @@ struct TrialResult {
 
 struct PushStatus {
   bool active = false;
+  std::string kind = "force";
   double heading_deg = 0.0;
   double force_N = 0.0;
-  Eigen::Vector3d p_W_application = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_W_application = Eigen::Vector3d::Zero();  // actuator: the rod's tip
+  double speed_mps = 0.0;                                     // actuator only
 };
 
 // The live state published by the loop thread (docs/api.md *Snapshot*).

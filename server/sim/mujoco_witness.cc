@@ -12,6 +12,11 @@ void MujocoWitness::BodyPoses(std::vector<BodyPose>& out) const {
     out.push_back(
         {name ? name : "", Eigen::Vector3d(d->xpos + 3 * b), Eigen::Vector4d(d->xquat + 4 * b)});
   }
+  if (world_.push().rod) {  // an actuator push's rod, for replay (every frame of its trial)
+    const int rod = world_.rod_body();
+    out.push_back(
+        {"push_rod", Eigen::Vector3d(d->xpos + 3 * rod), Eigen::Vector4d(d->xquat + 4 * rod)});
+  }
 }
 
 std::vector<TrialWitness::ObjectHit> MujocoWitness::ObjectsHit() const {

@@ -59,6 +59,9 @@ std::shared_ptr<const SceneModel> Resolve(std::shared_ptr<const mjModel> model,
   // The robot's body names are the solver's (RobotModelConfig), stated once.
   const RobotModelConfig names;
   scene->torso_body = Id(m, mjOBJ_BODY, names.torso_body, &missing);
+  scene->rod_body = Id(m, mjOBJ_BODY, "push_rod", &missing);
+  scene->rod_mocap = scene->rod_body >= 0 ? m->body_mocapid[scene->rod_body] : -1;
+  if (scene->rod_body >= 0 && scene->rod_mocap < 0 && missing.empty()) missing = "push_rod (mocap)";
   scene->foot_body = {Id(m, mjOBJ_BODY, names.foot_bodies[Index(Side::kLeft)], &missing),
                       Id(m, mjOBJ_BODY, names.foot_bodies[Index(Side::kRight)], &missing)};
   for (int j = 0; j < kNumJoints; ++j) {

@@ -20,6 +20,7 @@ struct SceneModel {
   std::vector<ObjectSpec> objects;
   std::vector<int> object_geom;  // geom id per object
   int floor_geom = -1;
+  int rod_body = -1, rod_mocap = -1;  // the actuator push's rod (mocap body "push_rod")
   int torso_body = -1;
   std::array<int, 2> foot_body{-1, -1};      // l_ankle, r_ankle
   std::array<int, kNumJoints> joint_qpos{};  // qpos address per JointId

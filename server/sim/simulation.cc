@@ -146,8 +146,18 @@ int Simulation::Push(const PushSpec& push, ApiError* error) {
   Eigen::Vector3d p_W(d->xipos + 3 * body);
   if (push.height_m) p_W.z() = *push.height_m;
   const Eigen::Vector2d dir = DirectionFromHeadingDeg(push.heading_deg);
-  const Eigen::Vector3d force_W(push.force_N * dir.x(), push.force_N * dir.y(), 0.0);
-  s.world->StartPush(body, force_W, p_W, push.duration_s);
+  if (push.IsActuator()) {
+    if (!s.world->StartRodPush(p_W, Eigen::Vector3d(dir.x(), dir.y(), 0.0), push.speed_mps,
+                               push.stroke_m, push.duration_s)) {
+      *error = {"bad_request",
+                "push.height_m: a rod at this height and heading does not meet the robot",
+                "height_m"};
+      return 0;
+    }
+  } else {
+    const Eigen::Vector3d force_W(push.force_N * dir.x(), push.force_N * dir.y(), 0.0);
+    s.world->StartPush(body, force_W, p_W, push.duration_s);
+  }
   s.last_push = push;
   TrialRequest request;
   request.pose = s.pose;
@@ -235,14 +245,20 @@ void Simulation::FillSnapshot(Snapshot& out) const {
   out.controller_status = s.controller->status();
   out.objects = s.scene->objects;
   out.push.reset();
-  if (s.world->push().active) {
+  if (s.world->push().active || s.world->RodOut()) {
     PushStatus p;
-    p.active = true;
+    p.active = s.world->push().active;
+    p.kind = s.last_push.kind;
     p.heading_deg = s.last_push.heading_deg;
     p.force_N = s.last_push.force_N;
-    p.p_W_application = s.world->PushPointWorld();
+    p.speed_mps = s.last_push.speed_mps;
+    p.p_W_application = s.world->push().rod ? s.world->RodTipWorld() : s.world->PushPointWorld();
     out.push = p;
   }
+  // The actuator push's rod, posed like a robot body (parked under the floor when unused).
+  const int rod = s.scene->rod_body;
+  out.bodies.push_back(
+      {"push_rod", Eigen::Vector3d(d->xpos + 3 * rod), Eigen::Vector4d(d->xquat + 4 * rod)});
 }
 
 ModelDescription Simulation::DescribeModel() const {

@@ -39,6 +39,13 @@ SweepItem MakeItem(const SweepSpec& spec, int index, double heading, double forc
   r.push.force_N = force;
   r.push.duration_s = duration;
   r.push.release_on_trigger = spec.release_on_trigger;
+  r.push.height_m = spec.push_height_m;
+  if (spec.actuator) {  // `force` is the rod's speed here (PlanSweep)
+    r.push.kind = "actuator";
+    r.push.force_N = 0.0;
+    r.push.speed_mps = force;
+    r.push.stroke_m = spec.stroke_m;
+  }
   r.controller.support_action = strategy.action;
   r.controller.inertia_shaping = strategy.inertia_shaping;
   r.controller.target_heading_deg = spec.target_heading_deg;
@@ -53,9 +60,10 @@ SweepItem MakeItem(const SweepSpec& spec, int index, double heading, double forc
 
 std::vector<SweepItem> PlanSweep(const SweepSpec& spec, int shard_index, int shard_count) {
   std::vector<SweepItem> all;
+  const std::vector<double>& magnitudes = spec.actuator ? spec.speeds_mps : spec.forces_N;
   if (spec.random_samples > 0) {
     std::mt19937_64 rng(spec.seed);
-    const auto [fmin, fmax] = std::minmax_element(spec.forces_N.begin(), spec.forces_N.end());
+    const auto [fmin, fmax] = std::minmax_element(magnitudes.begin(), magnitudes.end());
     std::uniform_real_distribution<double> heading(-180.0, 180.0), force(*fmin, *fmax);
     auto pick = [&rng](std::size_t n) {
       return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
@@ -71,7 +79,7 @@ std::vector<SweepItem> PlanSweep(const SweepSpec& spec, int shard_index, int sha
     int index = 0;
     for (const std::string& pose : spec.poses)
       for (const SweepStrategy& s : spec.strategies)
-        for (double f : spec.forces_N)
+        for (double f : magnitudes)
           for (double d : spec.durations_s)
             for (double h : spec.headings_deg)
               all.push_back(MakeItem(spec, index++, h, f, d, pose, s));

@@ -35,6 +35,11 @@ struct SweepSpec {
   std::vector<ObjectSpec> objects;
   Profile profile;
   bool release_on_trigger = false;
+  // Actuator push (push.kind "actuator"): the rod's speeds take the place of forces_N.
+  bool actuator = false;
+  std::vector<double> speeds_mps = {0.1};
+  double stroke_m = 0.2;
+  std::optional<double> push_height_m;  // default: the torso's CoM height
   double max_time_s = 3.0;
   std::uint64_t seed = 1;
   // 0: the full grid; N > 0: N trials drawn at random (heading uniform in [−180, 180), force
