@@ -60,3 +60,8 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME layering_self_test
     COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layering.py --self-test)
 endif()
+
+# scripts/reproduce --quick end to end through the built CLI (docs/reproduction.md's generator).
+add_test(NAME reproduce_quick
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/reproduce_quick_test.sh $<TARGET_FILE:safefall>)
+set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 600)

@@ -1,0 +1,108 @@
+// The paper's experiments (Sec. V-B) with its push — the linear actuator (push.kind "actuator")
+// — in both profiles, with the settings of scripts/reproduce (docs/reproduction.md):
+// standing: rod 0.1 m/s, released at the trigger, trigger_lean_deg 10; single support on the
+// left foot: rod 0.6 m/s from the left, default trigger. Tolerances are the experiments' aims
+// where the controller meets them, and stated plainly where it only bends the fall the right way
+// (docs/reproduction.md has the measured numbers and what is not reproduced yet).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "controller/heading.h"
+#include "tests/scenarios/scenario_util.h"
+
+namespace safefall {
+namespace {
+
+constexpr const char* kProfiles[] = {"ideal", "nao_hardware"};
+
+TrialRequest RodTrial(const std::string& profile, const std::string& pose, double heading_deg,
+                      double speed_mps, SupportAction action, double trigger_lean_deg) {
+  TrialRequest r;
+  r.pose = pose;
+  r.push.kind = "actuator";
+  r.push.heading_deg = heading_deg;
+  r.push.speed_mps = speed_mps;
+  r.push.stroke_m = 0.2;
+  r.push.duration_s = 3.0;
+  r.push.release_on_trigger = true;
+  r.controller.support_action = action;
+  r.controller.trigger_lean_deg = trigger_lean_deg;
+  EXPECT_TRUE(Profile::FromName(profile, r.profile));
+  r.max_time_s = 4.0;
+  return r;
+}
+
+TrialRequest Standing(const std::string& profile, SupportAction action) {
+  return RodTrial(profile, "stand", 0.0, 0.1, action, 10.0);
+}
+
+TrialRequest SingleSupport(const std::string& profile, SupportAction action) {
+  return RodTrial(profile, "single_support_left", 90.0, 0.6, action, 20.0);
+}
+
+double Heading(const TrialResult& r) {
+  EXPECT_TRUE(r.fell);
+  return r.fall_heading_deg.value_or(NAN);
+}
+
+// (1) No controller: nothing switches to fall control, the rod pushes through its stroke, the
+// robot falls forward (paper Fig. 7). Tolerance 15°.
+TEST(PaperActuator, NoControlFallsForward) {
+  for (const char* profile : kProfiles) {
+    TrialRequest r = Standing(profile, SupportAction::kNone);
+    r.controller.enabled = false;
+    const TrialResult result = RunScenario(r, std::string("act_e1_") + profile);
+    EXPECT_LE(std::abs(Heading(result)), 15.0) << profile;
+  }
+}
+
+// (2) Lifting a foot: falls to the lifted side (paper ≈ 90°); aim ≥ 75°, and not past 110°.
+TEST(PaperActuator, LiftingAFootFallsToTheLiftedSide) {
+  for (const char* profile : kProfiles) {
+    const double right = Heading(RunScenario(Standing(profile, SupportAction::kLiftRight),
+                                             std::string("act_e2_lift_right_") + profile));
+    const double left = Heading(RunScenario(Standing(profile, SupportAction::kLiftLeft),
+                                            std::string("act_e2_lift_left_") + profile));
+    EXPECT_GE(right, 75.0) << profile;
+    EXPECT_LE(right, 110.0) << profile;
+    EXPECT_LE(left, -75.0) << profile;
+    EXPECT_GE(left, -110.0) << profile;
+  }
+}
+
+// (4) Single support on the left foot, pushed from the left: falls right (90° ± 20°) without
+// shaping; shaping toward 0° bends it toward forward (measured 38° in ideal, 19° on
+// nao_hardware: the aim of 20° from 0° is not met yet, see docs/reproduction.md).
+TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
+  for (const char* profile : kProfiles) {
+    const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
+                                            std::string("act_e4_none_") + profile));
+    EXPECT_NEAR(none, 90.0, 20.0) << profile;
+    TrialRequest shaped = SingleSupport(profile, SupportAction::kNone);
+    shaped.controller.inertia_shaping = true;
+    shaped.controller.target_heading_deg = 0.0;
+    const double to0 = Heading(RunScenario(shaped, std::string("act_e4_shaping0_") + profile));
+    EXPECT_LT(to0, none - 10.0) << profile;
+    EXPECT_GT(to0, 0.0) << profile;  // still on the right: the bend, not a flip
+  }
+}
+
+// (5) Single support, stepping with the right foot toward +45° and +135° (ideal profile): the
+// two targets give falls on the right, ordered like the targets (measured 28° and 108°; the
+// aim of 15° is not met yet, see docs/reproduction.md).
+TEST(PaperActuator, SteppingOrdersTheFallLikeTheTarget) {
+  TrialRequest fwd = SingleSupport("ideal", SupportAction::kStepRight);
+  fwd.controller.target_heading_deg = 45.0;
+  TrialRequest back = fwd;
+  back.controller.target_heading_deg = 135.0;
+  const double h45 = Heading(RunScenario(fwd, "act_e5_step45_ideal"));
+  const double h135 = Heading(RunScenario(back, "act_e5_step135_ideal"));
+  EXPECT_GT(h45, 0.0);
+  EXPECT_LT(h45, 70.0);
+  EXPECT_GT(h135, h45 + 45.0);
+  EXPECT_LT(h135, 180.0);
+}
+
+}  // namespace
+}  // namespace safefall
