@@ -28,10 +28,10 @@
        the robot's geoms (contype 2) only, never the floor or objects. Parked under the floor
        until a push uses it. Declared before the robot so that the robot's bodies stay the last
        ones (the simulation treats bodies [torso, nbody) as the robot). Size = kRodRadius_m,
-       kRodHalfLength_m. -->
+       kRodHalfLength_m; a negligible mass (a mocap body is not simulated, but totals sum it). -->
   <worldbody>
     <body name="push_rod" mocap="true" pos="0 0 -1">
-      <geom name="push_rod" type="capsule" size="0.012 0.15" contype="0" conaffinity="2"
+      <geom name="push_rod" type="capsule" size="0.012 0.15" mass="1e-6" contype="0" conaffinity="2"
             condim="3" priority="1" friction="0.3 0.005 0.0001" rgba="0.85 0.45 0.1 1"/>
     </body>
   </worldbody>

@@ -103,7 +103,10 @@ class NaoModel : public testing::MujocoTest {
 
 TEST_F(NaoModel, TotalMassMatchesV5Urdf) {
   EXPECT_NEAR(mj_getTotalmass(model_.get()), kTotalMassV5_kg, 0.01 * kTotalMassV5_kg);
-  EXPECT_EQ(model_->nbody, 26);  // world + the 25 URDF links without hand/finger links
+  // world + the actuator push's rod (a mocap body of the scene) + the 25 URDF links without
+  // hand/finger links.
+  EXPECT_EQ(model_->nbody, 27);
+  EXPECT_EQ(model_->nmocap, 1);
 }
 
 TEST_F(NaoModel, EveryInterfaceNameExists) {
@@ -380,6 +383,7 @@ TEST_F(NaoModel, FallsWithoutWarnings) {
   EXPECT_LT(BodyPos("torso").z(), 0.2);  // it fell
   for (int g = 0; g < model_->ngeom; ++g) {
     if (model_->geom_bodyid[g] == 0) continue;
+    if (model_->geom_bodyid[g] == Id(mjOBJ_BODY, "push_rod")) continue;  // parked under the floor
     EXPECT_GT(data_->geom_xpos[3 * g + 2], -0.005) << mj_id2name(model_.get(), mjOBJ_GEOM, g);
   }
   ExpectNoWarnings(data_.get());
