@@ -7,7 +7,8 @@ bin="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-"$root/scripts/reproduce" --help | grep -q -- "--quick"
+help="$("$root/scripts/reproduce" --help)"
+grep -q -- "--quick" <<<"$help"
 "$root/scripts/reproduce" --quick --bin "$bin" --out "$tmp/reproduction.md" 2>"$tmp/progress"
 report="$tmp/reproduction.md"
 grep -q "^reproduce: \[1\]" "$tmp/progress"           # progress shown per trial
