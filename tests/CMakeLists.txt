@@ -63,6 +63,11 @@ if(Python3_Interpreter_FOUND)
     COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/check_layering.py --self-test)
 endif()
 
+# scripts/reproduce --quick end to end through the built CLI (docs/reproduction.md's generator).
+add_test(NAME reproduce_quick
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/reproduce_quick_test.sh $<TARGET_FILE:safefall>)
+set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 600)
+
 # The soak (scripts/soak): one minute of clients connecting, reading, stalling and vanishing,
 # pushes, object edits and trials; fails on RSS or descriptor growth and on server errors.
 add_test(NAME soak_1min COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/soak --minutes 1

@@ -201,7 +201,8 @@ TEST(OpenApiContract, TrialResultAndSimStatusEncodersAreDocumented) {
 }
 
 // The push ranges (docs/api.md *Physical limits*) are the same in the document and the parsers,
-// for the trial's Push and the live push; the impulse bound is the parsers' (error on duration_s).
+// for the trial's Push and the live push; the impulse bound (force pushes) is the parsers' (error
+// on duration_s).
 TEST(OpenApiContract, PushRangesMatchTheParsers) {
   const ValidationLimits limits;
   const auto parsers = Parsers();
@@ -215,6 +216,13 @@ TEST(OpenApiContract, PushRangesMatchTheParsers) {
     body["duration_s"] = 1.01 * limits.max_push_impulse_Ns / limits.max_force_N;
     EXPECT_FALSE(parsers.at(name)(body, &e)) << name << " accepts an impulse over the limit";
     EXPECT_EQ(e.field, "duration_s") << name;
+    // The impulse bound is the force push's: an actuator's rod may stay out the longest time.
+    const json rod = {{"kind", "actuator"},
+                      {"heading_deg", 0},
+                      {"speed_mps", 0.1},
+                      {"stroke_m", 0.1},
+                      {"duration_s", 5.0}};
+    EXPECT_TRUE(parsers.at(name)(rod, &e)) << name << ": " << e.message;
   }
 }
 
