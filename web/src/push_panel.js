@@ -10,12 +10,17 @@ import { $ } from './ui.js';
 import { fmtHeading, wrapDeg } from './frames.js';
 import { httpJson } from './connection.js';
 
-// The paper's first experiment: a steady push from behind until the controller triggers (1.2× the
-// 8.5 N threshold measured in docs/controller.md); its single-support experiment (Figs. 11–12):
-// standing on the left foot, pushed from the left (1.5× the 4.8 N threshold).
+// The paper's push (Sec. V-B): "a steady push from behind until it switches to fall control
+// mode" by a linear actuator, the robot's trigger from its IMU lean. The presets are the actuator
+// push of scripts/reproduce (docs/reproduction.md): standing, a rod at 0.1 m/s from behind; single
+// support on the left foot (Figs. 11-12), a rod at 0.6 m/s from the left; stroke 0.2 m, out for
+// at most 3 s, retracted at the trigger. A server without the actuator gets the steady-force
+// versions (1.2x the 8.5 N standing threshold; 1.5x the 4.8 N single-support one, docs/controller.md).
 export const kPushPresets = {
-  paper: { pose: 'stand', kind: 'force', heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true },
-  single_left: { pose: 'single_support_left', kind: 'force', heading_deg: 90, force_N: 7.2, duration_s: 5, release_on_trigger: true },
+  paper: { pose: 'stand', kind: 'actuator', heading_deg: 0, speed_mps: 0.1, stroke_m: 0.2, duration_s: 3,
+    force_N: 10.2, force_duration_s: 5, release_on_trigger: true },
+  single_left: { pose: 'single_support_left', kind: 'actuator', heading_deg: 90, speed_mps: 0.6, stroke_m: 0.2, duration_s: 3,
+    force_N: 7.2, force_duration_s: 5, release_on_trigger: true },
 };
 
 const kFieldIds = ['push-pose', 'push-kind', 'push-heading', 'push-heading-range', 'push-force', 'push-force-range',
@@ -60,15 +65,13 @@ export class PushPanel {
       const api = await httpJson('GET', '/api/v1/openapi.json');
       const push = api?.components?.schemas?.Push?.properties ?? {};
       if (!(push.kind?.enum ?? []).includes('actuator')) return;
-      this.actuator_ = { speed_mps: push.speed_mps?.default, stroke_m: push.stroke_m?.default };
+      this.actuator_ = true;
       const o = document.createElement('option');
       o.value = 'actuator';
       o.textContent = 'actuator (the paper\'s)';
       $('push-kind').appendChild(o);
-      kPushPresets.paper = { ...kPushPresets.paper, kind: 'actuator' };
-      if (Number.isFinite(this.actuator_.speed_mps)) $('push-speed').value = String(this.actuator_.speed_mps);
-      if (Number.isFinite(this.actuator_.stroke_m)) $('push-stroke').value = String(this.actuator_.stroke_m);
-      if ($('push-preset').value === 'paper') this.applyPreset('paper');
+      // The presets are actuator pushes: fill the panel again now that the kind exists.
+      if (kPushPresets[$('push-preset').value]) this.applyPreset($('push-preset').value);
     } catch {
       // an older server: steady pushes only
     }
@@ -77,7 +80,7 @@ export class PushPanel {
   showKind_() {
     const actuator = $('push-kind').value === 'actuator';
     for (const e of document.querySelectorAll('#push-panel .actuator-only')) e.classList.toggle('hidden', !actuator);
-    for (const id of ['push-force', 'push-force-range', 'push-duration']) $(id).disabled = actuator;
+    for (const id of ['push-force', 'push-force-range']) $(id).disabled = actuator;
   }
 
   applyPreset(name) {
@@ -85,11 +88,14 @@ export class PushPanel {
     $('push-preset').value = p ? name : 'custom';
     if (!p) return;
     $('push-pose').value = p.pose;
-    $('push-kind').value = [...$('push-kind').options].some((o) => o.value === p.kind) ? p.kind : 'force';
+    const kind = [...$('push-kind').options].some((o) => o.value === p.kind) ? p.kind : 'force';
+    $('push-kind').value = kind;
     this.setHeading(p.heading_deg);
     $('push-force').value = String(p.force_N);
     $('push-force-range').value = String(p.force_N);
-    $('push-duration').value = String(p.duration_s);
+    $('push-speed').value = String(p.speed_mps);
+    $('push-stroke').value = String(p.stroke_m);
+    $('push-duration').value = String(kind === 'actuator' ? p.duration_s : p.force_duration_s);
     $('push-release').checked = p.release_on_trigger;
     this.showKind_();
     this.renderButton();
@@ -105,14 +111,14 @@ export class PushPanel {
     const h = heading_deg ?? Number($('push-heading').value);
     if ($('push-kind').value === 'actuator') {
       return { kind: 'actuator', heading_deg: h, speed_mps: Number($('push-speed').value), stroke_m: Number($('push-stroke').value),
-        release_on_trigger: $('push-release').checked };
+        duration_s: Number($('push-duration').value), release_on_trigger: $('push-release').checked };
     }
     return { heading_deg: h, force_N: Number($('push-force').value), duration_s: Number($('push-duration').value),
       release_on_trigger: $('push-release').checked };
   }
 
   describe_(f) {
-    const what = f.kind === 'actuator' ? `actuator ${f.speed_mps} m/s over ${f.stroke_m} m` : `${f.force_N} N for ${f.duration_s} s`;
+    const what = f.kind === 'actuator' ? `actuator ${f.speed_mps} m/s over ${f.stroke_m} m (out ≤ ${f.duration_s} s)` : `${f.force_N} N for ${f.duration_s} s`;
     return `${what} toward ${fmtHeading(f.heading_deg)}${f.release_on_trigger ? ', released on trigger' : ''}`;
   }
 

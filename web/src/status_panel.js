@@ -46,7 +46,8 @@ export class StatusPanel {
     $('st-target').textContent = fmtHeading(c.target_heading_deg);
     $('st-ttf').textContent = fmt(c.time_to_fall_s, 2, 's');
     $('st-push').textContent = s.push && s.push.active
-      ? `${fmt(s.push.force_N, 1, 'N')} toward ${fmtHeading(s.push.heading_deg)}` : 'none';
+      ? `${s.push.kind === 'actuator' ? `rod ${fmt(s.push.speed_mps, 2, 'm/s')}` : fmt(s.push.force_N, 1, 'N')} toward ${fmtHeading(s.push.heading_deg)}`
+      : 'none';
     $('sim-clock').textContent = `sim t = ${fmt(s.time_s, 2, 's')} · ${s.paused ? 'paused' : 'running'} · ${fmt(s.speed, 2)}×${s.profile ? ` · ${s.profile}` : ''}`;
     this.renderCandidates_();
   }

@@ -1,5 +1,6 @@
 // The viewer as an experiment bench, push side (issue 18, items 1, 2 and 4), through the page's
-// own controls: the default push is the paper's (a steady push from behind released on trigger)
+// own controls: the default push is the paper's (the linear actuator's rod from behind, retracted
+// at the trigger)
 // and the default scene has no object; a push is only made from a standing robot (the API refuses
 // one on a fallen robot with 409; the page offers "Reset and push"); the live phase ends with the
 // trial; presets; the self-describing trial table and its JSON / CSV export with the same fields.
@@ -25,20 +26,37 @@ test('defaults: the paper\'s push, no object; fallen robot → 409 and "Reset an
   // No object unless the user places one.
   assert.deepEqual((await api(server, 'GET', '/api/v1/objects')).objects, []);
   assert.match(await page.textContent('#object-list'), /No objects/);
-  // The default push is the paper's first experiment: from behind, steady, released on trigger.
+  // The default push is the paper's first experiment: the linear actuator's rod from behind
+  // (0.1 m/s, stroke 0.2 m, out at most 3 s), retracted at the trigger (docs/reproduction.md).
+  assert.equal(await page.inputValue('#push-preset'), 'paper');
+  await until(async () => (await page.inputValue('#push-kind')) === 'actuator', { what: 'the actuator as the default kind' });
   assert.equal(await page.inputValue('#push-preset'), 'paper');
   assert.equal(await page.inputValue('#push-heading'), '0');
   assert.equal(await page.inputValue('#push-pose'), 'stand');
   assert.equal(await page.isChecked('#push-release'), true);
-  assert.ok(Number(await page.inputValue('#push-force')) > 8.5, 'above the 8.5 N threshold');
+  assert.equal(Number(await page.inputValue('#push-speed')), 0.1);
+  assert.equal(Number(await page.inputValue('#push-stroke')), 0.2);
+  assert.equal(Number(await page.inputValue('#push-duration')), 3);
+  assert.equal(await page.isVisible('#push-speed'), true);
   // lift_right, then Push with the defaults: the fall bends toward the robot's right.
   await page.selectOption('#support-action', 'lift_right');
   await until(async () => (await api(server, 'GET', '/api/v1/controller')).support_action === 'lift_right', { what: 'lift_right' });
   assert.equal(await page.textContent('#push-btn'), 'Push');
+  // The rod is drawn where the server has it: parked under the floor, then out behind the robot
+  // while it pushes, and the status names it.
+  assert.ok((await page.evaluate(() => window.safefall.bodyPosition('push_rod')))[2] < 0, 'the rod parked under the floor');
   await page.click('#push-btn');
+  await until(async () => {
+    const p = await page.evaluate(() => window.safefall.bodyPosition('push_rod'));
+    return p[2] > 0.05 && p[0] < 0 && /rod 0\.10 m\/s toward/.test(await page.textContent('#st-push'));
+  }, { period_ms: 30, what: 'the rod drawn behind the robot and named in the status' });
   const first = await until(newestLive, { timeout_ms: 60000, what: 'the live trial' });
   assert.equal(first.support_action_used, 'lift_right');
-  assert.ok(first.fall_heading_deg > 25, `lift_right under the paper's push fell toward ${first.fall_heading_deg}° (want > 25°)`);
+  assert.equal(first.request.push.kind, 'actuator');
+  assert.equal(first.request.push.speed_mps, 0.1);
+  // The paper: "falls almost to the right"; docs/reproduction.md's lean sweep measures 55° at the
+  // controller's default trigger (20° lean; 88° at 10°).
+  assert.ok(first.fall_heading_deg > 40, `lift_right under the paper's push fell toward ${first.fall_heading_deg}° (want > 40°)`);
   assert.equal(first.request.push.release_on_trigger, true);
   // The live phase ends with the trial.
   await until(async () => (await page.textContent('#st-phase')) === 'fallen', { timeout_ms: 5000, what: 'phase fallen once the trial is done' });
@@ -81,10 +99,12 @@ test('preset "single support, from the left" resets into the pose and pushes tow
   }, { timeout_ms: 60000, what: 'the single-support trial' });
   assert.equal(t.request.pose, 'single_support_left');
   assert.equal(t.request.push.heading_deg, 90);
+  assert.equal(t.request.push.kind, 'actuator');
+  assert.equal(t.request.push.speed_mps, 0.6);
   assert.ok(t.fall_heading_deg > 45, `pushed from the left, fell toward ${t.fall_heading_deg}°`);
   assert.equal(await page.evaluate(() => window.safefall.pose), 'single_support_left');
   // Editing a field makes the preset "custom".
-  await page.fill('#push-force', '8');
+  await page.fill('#push-speed', '0.5');
   assert.equal(await page.inputValue('#push-preset'), 'custom');
   assert.deepEqual(consoleErrors, []);
   await context.close();

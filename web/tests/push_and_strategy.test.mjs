@@ -18,6 +18,7 @@ after(async () => {
 const headingGap = (a, b) => Math.abs((((a - b) % 360) + 540) % 360 - 180);
 
 async function setPush(page, { heading_deg, force_N, duration_s, release }) {
+  await page.selectOption('#push-kind', 'force');  // a steady force (the default is the actuator)
   await page.fill('#push-heading', String(heading_deg));
   await page.fill('#push-force', String(force_N));
   await page.fill('#push-duration', String(duration_s));

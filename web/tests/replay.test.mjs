@@ -115,6 +115,7 @@ test('replay scrubber moves the track marker and the robot, play/pause/speed, do
   // "Run headless trial" runs the panel's push on the server; the result joins the list.
   const before = await page.evaluate(() => window.safefall.trialIds());
   await page.fill('#push-heading', '-90');
+  await page.selectOption('#push-kind', 'force');
   await page.fill('#push-force', '40');
   await page.fill('#push-duration', '2');
   await page.setChecked('#push-release', true);
