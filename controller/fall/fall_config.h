@@ -74,6 +74,9 @@ struct FallStatus {
   std::optional<double> clearance_m;  // chosen action's predicted clearance (objects only)
   bool no_safe_action = false;        // objects: no candidate avoids every object
   int candidate_count = 0;            // entries of `candidates` (auto at the trigger)
+  // The trigger tick's work: fall predictions at full accuracy and the step search's coarse ones.
+  int trigger_predictions = 0;
+  int trigger_search_predictions = 0;
   std::array<PlanCandidate, kMaxPlanCandidates> candidates{};
 };
 

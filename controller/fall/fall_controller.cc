@@ -113,6 +113,7 @@ struct FallController::Impl {
 
   void OnTrigger() {
     status.trigger_time_s = state.time_s;
+    const std::uint64_t runs_before = predictor.runs(), search_before = planner.search_runs();
     PlannerInput in;
     in.state = &state;
     in.predictor = PredictorInput();
@@ -131,6 +132,8 @@ struct FallController::Impl {
     }
     CandidateSummaries candidates;
     plan = planner.Plan(config.support_action, in, data, config.inertia_shaping, &candidates);
+    status.trigger_predictions = static_cast<int>(predictor.runs() - runs_before);
+    status.trigger_search_predictions = static_cast<int>(planner.search_runs() - search_before);
     status.action_used = plan.action;
     status.default_heading_deg = in.default_prediction.heading_deg;
     status.predicted_heading_deg = plan.prediction.heading_deg;

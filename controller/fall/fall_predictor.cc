@@ -33,6 +33,7 @@ bool FallPredictor::Propagate(const SupportPolygon& polygon, const FallPredictor
 
 FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredictorInput& in,
                                   double stop_after_s, Eigen::Vector3d* v_out) const {
+  ++runs_;
   FallPrediction out;
   if (polygon.empty()) return out;
   const double g = config_.gravity_m_s2;

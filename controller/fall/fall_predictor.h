@@ -23,6 +23,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "controller/solver/support_polygon.h"
 
@@ -77,10 +78,14 @@ class FallPredictor {
   // checks.
   static double LipmTimeToDistance_s(double xi_offset_m, double distance_m, double omega_1_s);
 
+  // Work accounting: how many integrations (Predict and Propagate) this predictor has run.
+  std::uint64_t runs() const { return runs_; }
+
  private:
   FallPrediction Run(const SupportPolygon& polygon, const FallPredictorInput& in,
                      double stop_after_s, Eigen::Vector3d* v_out) const;
   FallPredictorConfig config_;
+  mutable std::uint64_t runs_ = 0;  // one controller = one thread (not shared)
 };
 
 }  // namespace safefall

@@ -194,8 +194,12 @@ FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPred
 
 double SupportPlanner::SwingSpeedAlong_m_s(const SolverData& data, const RobotState& state,
                                            Side swing, const Eigen::Vector2d& d) const {
+  return SwingSpeedAlong_m_s(ComputeFootToFootJacobian(*model_, data), state, swing, d);
+}
+
+double SupportPlanner::SwingSpeedAlong_m_s(const FootToFootJacobian& J, const RobotState& state,
+                                           Side swing, const Eigen::Vector2d& d) const {
   // J_{R−L} rows 0–2: d(p_R − p_L) in T; the swing foot relative to the stance one.
-  const FootToFootJacobian J = ComputeFootToFootJacobian(*model_, data);
   const double sign = swing == Side::kRight ? 1.0 : -1.0;
   const Eigen::Vector3d d_W(d.x(), d.y(), 0.0);
   const Eigen::Vector3d d_T = state.R_W_torso.toRotationMatrix().transpose() * d_W;
@@ -256,7 +260,7 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
 }
 
 SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverData& data,
-                                     bool shaping, bool full_grid) const {
+                                     bool shaping, bool full_grid, const SupportPlan* seed) const {
   const RobotState& s = *in.state;
   const Side stance_side = OtherSide(swing);
   if (!s.foot_loaded[Index(stance_side)]) return PlanNone(in, shaping);
@@ -282,33 +286,31 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
   std::array<double, 8> taus{};
   std::array<FallPredictorInput, 8> at_landing{};
   std::array<double, 64> speed{};
+  const FootToFootJacobian J = ComputeFootToFootJacobian(*model_, data);
   for (int a = 0; a < n_dirs; ++a) {
     const double ang = 2.0 * std::numbers::pi * a / n_dirs;
-    speed[a] = SwingSpeedAlong_m_s(data, s, swing, {std::cos(ang), std::sin(ang)});
+    speed[a] = SwingSpeedAlong_m_s(J, s, swing, {std::cos(ang), std::sin(ang)});
   }
+  // The shaped search around a seed keeps the seed's swing time: only that landing is propagated.
+  const bool seeded = !full_grid && seed && seed->step_cell.ti >= 0 && seed->step_cell.ti < n_times;
   for (int ti = 0; ti < n_times; ++ti) {
     taus[ti] = n_times == 1 ? tau_max
                             : config_.min_step_time_s +
                                   (tau_max - config_.min_step_time_s) * ti / (n_times - 1);
     FallPredictorInput p = Shaped(in, in.predictor, stance_side, shaping, true);
     Eigen::Vector3d c, v;
-    if (predictor_->Propagate(stance, p, taus[ti], c, v)) {
+    if ((!seeded || ti == seed->step_cell.ti) && predictor_->Propagate(stance, p, taus[ti], c, v)) {
       p.p_W_com = c;
       p.v_W_com = v;
     }
     at_landing[ti] = p;
   }
-  SupportPlan best = PlanNone(in, shaping);
-  best.score = -kInf;
-  best.action = SupportAction::kNone;
   std::array<Eigen::Vector2d, 8> pts;
-  // One candidate: (swing time, direction, radius index 1..n_radii, yaw index). Returns its score.
-  struct Pick {
-    int ti = -1, a = 0, ri = 0, yi = 0;
-  } pick;
-  bool accurate = false;  // the final re-prediction of the chosen step
-  auto evaluate = [&](int ti, int a, int ri, int yi) -> double {
-    a = ((a % n_dirs) + n_dirs) % n_dirs;
+  // One grid cell: (swing time, direction, radius index 1..n_radii, yaw index). Scores it with
+  // the search predictor (coarse) or the full one; fills *out when given and the cell is possible.
+  auto evaluate = [&](const StepCell& cell, bool accurate, SupportPlan* out) -> double {
+    const int ti = cell.ti, ri = cell.ri, yi = cell.yi;
+    const int a = ((cell.a % n_dirs) + n_dirs) % n_dirs;
     const double ang = 2.0 * std::numbers::pi * a / n_dirs;
     const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
     const double reach = speed[a] * config_.zone_speed_fraction * taus[ti];
@@ -336,8 +338,7 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
     SupportPolygon poly;
     (void)poly.SetConvexHull(pts);
     const FallPredictorInput& p = at_landing[ti];
-    FallPrediction pred =
-        (accurate || full_grid ? *predictor_ : search_predictor_).Predict(poly, p);
+    FallPrediction pred = (accurate ? *predictor_ : search_predictor_).Predict(poly, p);
     pred.time_to_fall_s += taus[ti];
     SupportPlan c;
     c.action = action;
@@ -355,68 +356,103 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
     }
     Finish(c, in);
     c.score -= 1e-3 * (target - p_swing).norm();  // prefer shorter steps on ties
-    if (accurate || c.score > best.score) {
-      pick = {ti, a, ri, yi};
+    if (out) {
       c.p_W_step = target;
       c.yaw_W_step_rad = yaw;
       c.duration_s = taus[ti];
+      c.step_cell = {ti, a, ri, yi};
       StorePolygon(poly, c);
-      best = c;
+      *out = c;
     }
     return c.score;
   };
+  // The best few cells of a search (search predictor scores), kept sorted.
+  struct Ranked {
+    double score = -kInf;
+    StepCell cell;
+  };
+  std::array<Ranked, 8> top{};
+  int n_top = 1;
+  auto rank = [&](const StepCell& cell, double score) {
+    for (int k = 0; k < n_top; ++k) {
+      if (score > top[k].score) {
+        for (int m = n_top - 1; m > k; --m) top[m] = top[m - 1];
+        top[k] = {score, cell};
+        return;
+      }
+    }
+  };
+  const int stride = std::max(config_.coarse_stride, 1);
+  // Every radius and yaw of the directions within ±(stride − 1) of each cell in `seeds`.
+  auto refine = [&](const std::array<Ranked, 8>& seeds, int n_seeds) {
+    for (int k = 0; k < n_seeds; ++k) {
+      if (seeds[k].score == -kInf) continue;
+      const StepCell& c = seeds[k].cell;
+      for (int da = -(stride - 1); da <= stride - 1; ++da) {
+        for (int ri = std::max(1, c.ri - 1); ri <= std::min(n_radii, c.ri + 1); ++ri) {
+          for (int yi = 0; yi < n_yaws; ++yi) {
+            const StepCell f{c.ti, c.a + da, ri, yi};
+            rank(f, evaluate(f, false, nullptr));
+          }
+        }
+      }
+    }
+  };
   if (full_grid) {
-    // An explicitly requested step: every grid point at full accuracy (one search only).
+    // An explicitly requested step: every grid point ranked, the best full_grid_accurate cells
+    // predicted at full accuracy, the best of those taken.
+    n_top = std::clamp(config_.full_grid_accurate, 1, 8);
     for (int ti = 0; ti < n_times; ++ti)
       for (int a = 0; a < n_dirs; ++a)
         for (int ri = 1; ri <= n_radii; ++ri)
-          for (int yi = 0; yi < n_yaws; ++yi) (void)evaluate(ti, a, ri, yi);
-    if (best.action == SupportAction::kNone) return PlanNone(in, shaping);
-    return best;
-  }
-  // Coarse pass: every coarse_stride-th direction, half and full radius, the middle yaw.
-  struct Cell {
-    double score = -kInf;
-    int ti = 0, a = 0, ri = 1;
-  };
-  std::array<Cell, 8> top{};
-  const int n_top = std::clamp(config_.refine_count, 1, 8);
-  const int stride = std::max(config_.coarse_stride, 1);
-  const int mid_yaw = n_yaws / 2;
-  for (int ti = 0; ti < n_times; ++ti) {
-    for (int a = 0; a < n_dirs; a += stride) {
-      double cell = -kInf;
-      int cell_ri = n_radii;
-      for (int ri : {std::max(1, n_radii / 2), n_radii}) {
-        const double v = evaluate(ti, a, ri, mid_yaw);
-        if (v > cell) {
-          cell = v;
-          cell_ri = ri;
+          for (int yi = 0; yi < n_yaws; ++yi) {
+            const StepCell c{ti, a, ri, yi};
+            rank(c, evaluate(c, false, nullptr));
+          }
+  } else if (seeded) {
+    // Shaped: the unshaped search's step is the seed; only its neighbourhood is searched again
+    // (shaping moves the predicted heading, rarely the best place to land).
+    std::array<Ranked, 8> seeds{};
+    seeds[0] = {0.0, seed->step_cell};
+    refine(seeds, 1);
+  } else {
+    // Coarse pass: every coarse_stride-th direction, half and full radius, the middle yaw; then
+    // every radius and yaw around the best refine_count coarse cells.
+    n_top = std::clamp(config_.refine_count, 1, 8);
+    const int mid_yaw = n_yaws / 2;
+    for (int ti = 0; ti < n_times; ++ti) {
+      for (int a = 0; a < n_dirs; a += stride) {
+        Ranked cell;
+        for (int ri : {std::max(1, n_radii / 2), n_radii}) {
+          const StepCell c{ti, a, ri, mid_yaw};
+          const double v = evaluate(c, false, nullptr);
+          if (v > cell.score) cell = {v, c};
         }
-      }
-      // Keep the n_top best cells (insertion into a short sorted array).
-      for (int k = 0; k < n_top; ++k) {
-        if (cell > top[k].score) {
-          for (int m = n_top - 1; m > k; --m) top[m] = top[m - 1];
-          top[k] = {cell, ti, a, cell_ri};
-          break;
-        }
+        rank(cell.cell, cell.score);
       }
     }
+    const std::array<Ranked, 8> coarse = top;
+    const int n_coarse = n_top;
+    n_top = 1;
+    top = {};
+    refine(coarse, n_coarse);
   }
-  // Fine pass around the best cells: neighbouring directions and radii, every yaw.
+  // The chosen cells at full accuracy (what is published and executed).
+  SupportPlan best;
+  best.score = -kInf;
+  bool found = false;
+  SupportPlan c;
+  c.support_polygon_W.fill(Eigen::Vector2d::Zero());
   for (int k = 0; k < n_top; ++k) {
     if (top[k].score == -kInf) continue;
-    for (int da = -(stride - 1); da <= stride - 1; ++da) {
-      for (int ri = std::max(1, top[k].ri - 1); ri <= std::min(n_radii, top[k].ri + 1); ++ri) {
-        for (int yi = 0; yi < n_yaws; ++yi) (void)evaluate(top[k].ti, top[k].a + da, ri, yi);
-      }
+    const double score = evaluate(top[k].cell, true, &c);
+    if (score == -kInf) continue;
+    if (!found || score > best.score) {
+      best = c;
+      found = true;
     }
   }
-  if (best.action == SupportAction::kNone || pick.ti < 0) return PlanNone(in, shaping);
-  // The chosen step at full accuracy (what is published and executed).
-  accurate = true;
-  (void)evaluate(pick.ti, pick.a, pick.ri, pick.yi);
+  if (!found) return PlanNone(in, shaping);
   return best;
 }
 
@@ -445,6 +481,7 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
   int n = 0;
   std::array<SupportPlan, kMaxPlanCandidates> cands;  // every valid candidate (fallback rule)
   int n_cands = 0;
+  std::array<SupportPlan, 2> unshaped_step{};  // per swing side: seeds the shaped step's search
   for (int sh = 0; sh < 2; ++sh) {
     const bool shaping = sh == 1;
     if (shaping && !in.shaping.valid) continue;
@@ -461,11 +498,13 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
           c = PlanLift(Side::kRight, in, shaping);
           break;
         case SupportAction::kStepLeft:
-          c = PlanStep(Side::kLeft, in, data, shaping, false);
+        case SupportAction::kStepRight: {
+          const Side swing = a == SupportAction::kStepLeft ? Side::kLeft : Side::kRight;
+          SupportPlan& unshaped = unshaped_step[Index(swing)];
+          c = PlanStep(swing, in, data, shaping, false, shaping ? &unshaped : nullptr);
+          if (!shaping) unshaped = c;
           break;
-        case SupportAction::kStepRight:
-          c = PlanStep(Side::kRight, in, data, shaping, false);
-          break;
+        }
         default:
           c = PlanNone(in, shaping);
           break;

@@ -10,12 +10,14 @@
 // dropped. A step's polygon is the hull of the stance sole and the landed swing sole; the CoM is
 // propagated on the stance sole alone until landing, then the heading is predicted.
 //
-// Coarse-to-fine step search (auto; an explicit step_* searches the full grid): a coarse pass over
-// every other direction (half and full reach, middle yaw) for each swing time, then every radius
-// and yaw around the best refine_count cells. A step never lands on an object (object_clearance_m),
-// and a step predicted to stop the fall or to reverse against the CoM velocity at landing (the heel
-// or far edge becoming the pivot: a rebound the rigid-body model does not capture) is marked
-// untrusted and only taken if nothing trusted is possible.
+// Coarse-to-fine step search (auto): a coarse pass over every other direction (half and full
+// reach, middle yaw) for each swing time, then every radius and yaw around the best refine_count
+// cells; the shaped step of a foot searches only around its unshaped step's cell. An explicit
+// step_* ranks the full grid and predicts its best full_grid_accurate cells at full accuracy. A
+// step never lands on an object (object_clearance_m), and a step predicted to stop the fall or to
+// reverse against the CoM velocity at landing (the heel or far edge becoming the pivot: a rebound
+// the rigid-body model does not capture) is marked untrusted and only taken if nothing trusted is
+// possible.
 //
 // Choice (`auto`): over none, lift left/right, step left/right, each with and without inertia
 // shaping (ShapingEffect, predicted by the controller). With target_heading_deg: the smallest
@@ -40,6 +42,7 @@
 #include "controller/fall/avoid_object.h"
 #include "controller/fall/fall_config.h"
 #include "controller/fall/fall_predictor.h"
+#include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
 #include "controller/solver/solver_data.h"
 #include "controller/solver/support_polygon.h"
@@ -60,6 +63,9 @@ struct SupportPlannerConfig {
   // then the fine grid around the best refine_count coarse cells (±1 direction, every radius/yaw).
   int coarse_stride = 2;
   int refine_count = 1;
+  // An explicit step_* ranks every grid cell with the search predictor and predicts this many of
+  // the best at full accuracy (the best of them is taken).
+  int full_grid_accurate = 4;
   // The search ranks step candidates with the predictor at this multiple of its integration
   // step (ω·Δt ≈ 0.1 at 16 ms: enough to rank); the chosen step is predicted at full accuracy.
   int search_step_factor = 8;
@@ -92,12 +98,18 @@ struct SupportPlannerConfig {
   double shaping_swing_fraction = 0.2;
 };
 
+// A step's place in the planner's grid (swing time, direction, radius 1..n, yaw index).
+struct StepCell {
+  int ti = -1, a = 0, ri = 0, yi = 0;
+};
+
 struct SupportPlan {
   SupportAction action = SupportAction::kNone;
   Side swing = Side::kRight;                           // foot lifted or stepping
   Eigen::Vector2d p_W_step = Eigen::Vector2d::Zero();  // step: landed ankle position (x, y)
   double yaw_W_step_rad = 0.0;                         // step: landed foot yaw (world)
   double duration_s = 0.0;                             // step: swing time
+  StepCell step_cell;                                  // step: its grid cell (ti < 0: none)
   bool shaping = false;                                // inertia shaping is part of the plan
   bool trusted = true;                                 // the prediction can be relied on
   FallPrediction prediction;                           // after the action (and shaping)
@@ -140,6 +152,8 @@ class SupportPlanner {
         config_(config),
         search_predictor_(SearchConfig(predictor.config(), config.search_step_factor)) {}
   const SupportPlannerConfig& config() const { return config_; }
+  // Integrations run by the step search's coarse predictor (work accounting).
+  std::uint64_t search_runs() const { return search_predictor_.runs(); }
 
   // Plans `requested` (kAuto: the best of all, each with and without shaping when
   // in.shaping.valid; `force_shaping`: every candidate shaped). A fixed action is predicted
@@ -171,13 +185,16 @@ class SupportPlanner {
   // Swing foot's top speed along a unit world direction d (x, y) [m/s] (see header comment).
   double SwingSpeedAlong_m_s(const SolverData& data, const RobotState& state, Side swing,
                              const Eigen::Vector2d& d) const;
+  // The same with J_{R−L} already computed (one per step search, not one per direction).
+  double SwingSpeedAlong_m_s(const FootToFootJacobian& J, const RobotState& state, Side swing,
+                             const Eigen::Vector2d& d) const;
 
  private:
   SupportPlan PlanLift(Side swing, const PlannerInput& in, bool shaping) const;
-  // full_grid: every grid point at full accuracy (an explicit step_* request); else the
-  // coarse-to-fine search (auto).
+  // full_grid: every grid point (an explicit step_* request); else the coarse-to-fine search
+  // (auto), or with `seed` (the unshaped step of the same foot) only the seed's neighbourhood.
   SupportPlan PlanStep(Side swing, const PlannerInput& in, SolverData& data, bool shaping,
-                       bool full_grid) const;
+                       bool full_grid, const SupportPlan* seed = nullptr) const;
   SupportPlan PlanNone(const PlannerInput& in, bool shaping) const;
   // The predictor input with the shaping effect applied (stance side's CoM shift).
   FallPredictorInput Shaped(const PlannerInput& in, const FallPredictorInput& p, Side stance,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "controller/fall/fall_controller.h"
 #include "controller/heading.h"
@@ -122,6 +123,38 @@ TEST(SupportPlanner, StepsNeverLandOnAnObject) {
     }
   }
   EXPECT_GT((plan.p_W_step - p_step).norm(), radius_m);
+}
+
+// The trigger tick's work stays bounded (issue: ≤ 1 ms on the 1 kHz loop; bench/planner_bench
+// times it): auto weighs ten candidates with a coarse-to-fine step search, the shaped steps only
+// around their unshaped step; an explicit step ranks its grid with the coarse predictor and
+// predicts only its best cells at full accuracy (it predicted all 960 at full accuracy before).
+TEST(SupportPlanner, TriggerWorkIsBounded) {
+  SensorFrame s;
+  GroundTruth t;
+  FallControllerConfig config;
+  config.support_action = SupportAction::kAuto;
+  auto c = testing::StandingController(s, t, config);
+  ASSERT_TRUE(c);
+  c->SetObjects({{Eigen::Vector2d(0.35, 0.0) + c->state().p_W_com.head<2>(), 0.08, 1.0}});
+  TiltUntilTrigger(*c, s, t);
+  ASSERT_EQ(c->status().candidate_count, kMaxPlanCandidates);
+  std::printf("auto: %d full + %d coarse predictions\n", c->status().trigger_predictions,
+              c->status().trigger_search_predictions);
+  EXPECT_GT(c->status().trigger_predictions, 0);
+  EXPECT_LE(c->status().trigger_predictions, 40);
+  EXPECT_LE(c->status().trigger_search_predictions, 300);
+
+  config.support_action = SupportAction::kStepRight;
+  config.target_heading_deg = 60.0;
+  auto step = testing::StandingController(s, t, config);
+  ASSERT_TRUE(step);
+  TiltUntilTrigger(*step, s, t);
+  ASSERT_EQ(step->plan().action, SupportAction::kStepRight);
+  std::printf("step_right: %d full + %d coarse predictions\n", step->status().trigger_predictions,
+              step->status().trigger_search_predictions);
+  EXPECT_LE(step->status().trigger_predictions, 20);
+  EXPECT_GT(step->status().trigger_search_predictions, 100);  // the whole grid, ranked
 }
 
 }  // namespace
