@@ -69,6 +69,11 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
   FallControllerConfig config = request.controller;
   config.enabled = true;
   controller->SetConfig(config);
+  // Loading the controller's model can outlast the link's loss timeout: start on a fresh frame.
+  if (!robot.WaitForFrame(0.5)) {
+    ADD_FAILURE() << "no sensor frame after the controller was built";
+    return false;
+  }
   SensorFrame sensors;
   EXPECT_EQ(robot.ReadSensors(sensors), SensorRead::kFresh);
   controller->Reset(sensors, nullptr, sensors.q_rad);
