@@ -38,6 +38,13 @@ test('defaults: the paper\'s push, no object; fallen robot → 409 and "Reset an
   assert.equal(Number(await page.inputValue('#push-stroke')), 0.2);
   assert.equal(Number(await page.inputValue('#push-duration')), 3);
   assert.equal(await page.isVisible('#push-speed'), true);
+  // Each actuator field sits on one line with its label (the stroke input used to wrap below).
+  for (const id of ['push-speed', 'push-stroke']) {
+    const label = await page.locator(`label[for="${id}"]`).boundingBox();
+    const input = await page.locator(`#${id}`).boundingBox();
+    assert.ok(Math.abs((label.y + label.height / 2) - (input.y + input.height / 2)) < 6,
+      `${id}: label and input on one line (label y ${label.y}, input y ${input.y})`);
+  }
   // lift_right, then Push with the defaults: the fall bends toward the robot's right.
   await page.selectOption('#support-action', 'lift_right');
   await until(async () => (await api(server, 'GET', '/api/v1/controller')).support_action === 'lift_right', { what: 'lift_right' });

@@ -1,7 +1,7 @@
 // Retakes the screenshot set of docs/viewer.md (docs/img/viewer_1440x900.png, viewer_1024x700.png,
 // viewer_414x896.png) from the real server, the paper's first experiment as docs/viewer.md walks
 // through it: a vase placed 0.35 m in front of the robot; a headless `none` trial under the
-// paper's push falls onto it; a live `lift_right` fall with the default push bends to the robot's
+// paper's push (the linear actuator, the viewer's default preset) falls onto it; a live `lift_right` fall with the default push bends to the robot's
 // right and misses it; that trial replayed mid-fall with the overlays on, both tracks in the plot.
 //
 // Usage (from the repo root): SAFEFALL_BIN=build/safefall node web/tests/take_viewer_screenshots.mjs [out_dir]
@@ -20,7 +20,7 @@ const browser = await launchBrowser();
 try {
   await api(server, 'PUT', '/api/v1/objects', { objects: [kVase] });
   const none = await api(server, 'POST', '/api/v1/trials', {
-    pose: 'stand', push: { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true }, objects: [kVase], max_time_s: 8,
+    pose: 'stand', push: { kind: 'actuator', heading_deg: 0, speed_mps: 0.1, stroke_m: 0.2, duration_s: 3, release_on_trigger: true }, objects: [kVase], max_time_s: 8,
     controller: { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true },
   });
   console.log(`none: fall ${none.fall_heading_deg}°, hit ${none.objects_hit}`);
