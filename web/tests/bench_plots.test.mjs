@@ -41,9 +41,13 @@ test('reset clears the trace (no leftover segment); distinct tick labels; hover 
   assert.ok(pts.live <= 3, `live track has ${pts.live} points after the reset`);
   // Tick labels: no label repeated on any axis of the lean/height plot.
   for (const i of [0, 1, 2]) {
-    // The plot redraws as samples arrive: wait until the axis spans at least two ticks.
-    await until(async () => (await page.evaluate((k) => window.safefall.timeAxisLabels(k), i)).length >= 2, { what: `axis ${i} ticks` });
-    const labels = await page.evaluate((k) => window.safefall.timeAxisLabels(k), i);
+    // The plot redraws as samples arrive: wait until the axis spans at least two ticks, and check
+    // the labels of that same drawing (a second read could see the next redraw).
+    let labels = [];
+    await until(async () => {
+      labels = await page.evaluate((k) => window.safefall.timeAxisLabels(k), i);
+      return labels.length >= 2;
+    }, { what: `axis ${i} ticks` });
     assert.ok(labels.length >= 2, `axis ${i} labels ${labels}`);
     assert.equal(new Set(labels).size, labels.length, `axis ${i} repeats a label: ${labels}`);
   }
