@@ -325,34 +325,17 @@ int RunAvoidanceCommand(int argc, char** argv) {
       std::fprintf(stderr, "%s: --merge needs shard files\n", kCmd);
       return 2;
     }
-    std::map<int, nlohmann::json> by_index;
+    std::map<long, nlohmann::json> by_index;
     long total = -1;
-    for (const std::string& path : inputs) {
-      std::ifstream in(path);
-      if (!in) {
-        std::fprintf(stderr, "%s: cannot read '%s'\n", kCmd, path.c_str());
-        return 2;
-      }
-      std::string line;
-      int number = 0;
-      while (std::getline(in, line)) {
-        ++number;
-        if (line.empty()) continue;
-        nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-        AvoidanceCaseResult c;
-        if (j.is_discarded() || !j.is_object() || !j.contains("of") ||
-            !j["of"].is_number_integer() || !CaseFromJson(j, &c)) {
-          std::fprintf(stderr, "%s: %s:%d is not an avoidance line\n", kCmd, path.c_str(), number);
-          return 2;
-        }
-        if (total >= 0 && j["of"].get<long>() != total) {
-          std::fprintf(stderr, "%s: %s:%d belongs to a different benchmark\n", kCmd, path.c_str(),
-                       number);
-          return 2;
-        }
-        total = j["of"].get<long>();
-        by_index.emplace(c.c.index, std::move(j));
-      }
+    const auto index_of = [](const nlohmann::json& j, long* index) {
+      AvoidanceCaseResult c;
+      if (!CaseFromJson(j, &c)) return false;
+      *index = c.c.index;
+      return true;
+    };
+    if (!cli::ReadShardLines(inputs, kCmd, "an avoidance", "benchmark", index_of, &by_index,
+                             &total)) {
+      return 2;
     }
     std::ofstream out(out_path);
     if (!out) {

@@ -68,4 +68,40 @@ bool ParseInt(const std::string& text, std::string_view name, long lo, long hi, 
   return true;
 }
 
+bool ReadShardLines(const std::vector<std::string>& paths, const char* command,
+                    const char* line_kind, const char* run_kind,
+                    const std::function<bool(const nlohmann::json&, long*)>& index_of,
+                    std::map<long, nlohmann::json>* by_index, long* total) {
+  *total = -1;
+  for (const std::string& path : paths) {
+    std::ifstream in(path);
+    if (!in) {
+      std::fprintf(stderr, "%s: cannot read '%s'\n", command, path.c_str());
+      return false;
+    }
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (line.empty()) continue;
+      nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      long index = 0;
+      if (j.is_discarded() || !j.is_object() || !j.contains("of") || !j["of"].is_number_integer() ||
+          !index_of(j, &index)) {
+        std::fprintf(stderr, "%s: %s:%d is not %s line\n", command, path.c_str(), number,
+                     line_kind);
+        return false;
+      }
+      if (*total >= 0 && j["of"].get<long>() != *total) {
+        std::fprintf(stderr, "%s: %s:%d belongs to a different %s (of %ld, expected %ld)\n",
+                     command, path.c_str(), number, run_kind, j["of"].get<long>(), *total);
+        return false;
+      }
+      *total = j["of"].get<long>();
+      by_index->emplace(index, std::move(j));
+    }
+  }
+  return true;
+}
+
 }  // namespace safefall::cli

@@ -2,9 +2,13 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace safefall::cli {
 
@@ -21,5 +25,15 @@ bool ParseDouble(const std::string& text, std::string_view name, double lo, doub
                  const char* command);
 bool ParseInt(const std::string& text, std::string_view name, long lo, long hi, long* out,
               const char* command);
+
+// Reads the JSON Lines shard files of a sharded run (`--merge`) into *by_index (one entry per
+// index, in index order). Each non-empty line must be a JSON object with an integer "of" (the
+// run's total, the same on every line) that `index_of` accepts, giving its index; otherwise the
+// line is named on stderr ("<command>: F:N is not <line_kind> line" / "belongs to a different
+// <run_kind>") and false is returned. *total receives "of" (-1 if no line).
+bool ReadShardLines(const std::vector<std::string>& paths, const char* command,
+                    const char* line_kind, const char* run_kind,
+                    const std::function<bool(const nlohmann::json&, long*)>& index_of,
+                    std::map<long, nlohmann::json>* by_index, long* total);
 
 }  // namespace safefall::cli

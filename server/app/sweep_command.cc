@@ -370,31 +370,13 @@ int RunSweepMergeCommand(int argc, char** argv) {
   if (map_path.empty()) map_path = WithSuffix(out_path, ".map.svg");
   std::map<long, nlohmann::json> by_index;
   long total = -1;
-  for (const std::string& path : inputs) {
-    std::ifstream in(path);
-    if (!in) {
-      std::fprintf(stderr, "%s: cannot read '%s'\n", kMerge, path.c_str());
-      return 2;
-    }
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      if (line.empty()) continue;
-      nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.is_object() || !j.contains("index") ||
-          !j["index"].is_number_integer() || !j.contains("of") || !j["of"].is_number_integer()) {
-        std::fprintf(stderr, "%s: %s:%d is not a sweep line\n", kMerge, path.c_str(), number);
-        return 2;
-      }
-      if (total >= 0 && j["of"].get<long>() != total) {
-        std::fprintf(stderr, "%s: %s:%d belongs to a different sweep (of %ld, expected %ld)\n",
-                     kMerge, path.c_str(), number, j["of"].get<long>(), total);
-        return 2;
-      }
-      total = j["of"].get<long>();
-      by_index.emplace(j["index"].get<long>(), std::move(j));
-    }
+  const auto index_of = [](const nlohmann::json& j, long* index) {
+    if (!j.contains("index") || !j["index"].is_number_integer()) return false;
+    *index = j["index"].get<long>();
+    return true;
+  };
+  if (!cli::ReadShardLines(inputs, kMerge, "a sweep", "sweep", index_of, &by_index, &total)) {
+    return 2;
   }
   std::ofstream out(out_path);
   if (!out) {
