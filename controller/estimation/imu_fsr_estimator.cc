@@ -65,19 +65,26 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
       if (c[i].z() < c[lo].z()) lo = i;
     double zmax = c[0].z();
     for (int i = 1; i < 4; ++i) zmax = std::max(zmax, c[i].z());
-    if (zmax - c[lo].z() < config_.flat_tolerance_m) return 8;
+    if (zmax - c[lo].z() < config_.flat_tolerance_m) return kContactFeatureFlat;
     const int next = (lo + 1) % 4, prev = (lo + 3) % 4;
     const int other = c[next].z() < c[prev].z() ? next : prev;
     if (c[other].z() - c[lo].z() < config_.edge_tolerance_m) return 4 + (other == next ? lo : prev);
     return lo;
   };
   auto point_of = [](const std::array<Eigen::Vector3d, 4>& c, int feature) -> Eigen::Vector3d {
-    if (feature == 8) return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+    if (feature == kContactFeatureFlat) return 0.25 * (c[0] + c[1] + c[2] + c[3]);
     if (feature >= 4) return 0.5 * (c[feature - 4] + c[(feature - 3) % 4]);
     return c[feature];
   };
   const std::array<Eigen::Vector3d, 4> c_new = corners(side);
-  const int feature = lowest_feature(c_new);
+  int feature = kContactFeatureUnknown;
+  if (config_.contact_from_fsr) {
+    const int first = side == 0 ? kLFsrFL : kRFsrFL;
+    feature = FsrContactFeature({sensors.fsr_N[first], sensors.fsr_N[first + 1],
+                                 sensors.fsr_N[first + 2], sensors.fsr_N[first + 3]},
+                                config_.fsr_rule);
+  }
+  if (feature == kContactFeatureUnknown) feature = lowest_feature(c_new);
   const Eigen::Vector3d p_C = point_of(c_new, feature);
   if (anchor_side_ < 0) {
     // First tick: torso above the world origin (x, y unknown without ground truth).

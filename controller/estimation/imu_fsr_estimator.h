@@ -1,10 +1,12 @@
 // ImuFsrEstimator: RobotState from the sensors a NAO has (paper §IV-B, Eq. 10–13): torso attitude
 // from the IMU (roll, pitch, and yaw if the extra IMU gives it, else 0), position from the anchor
-// foot — the FSR-loaded foot's lowest sole point (vertex, or edge midpoint, or sole centre) is the
+// foot — the FSR-loaded foot's contact feature (vertex, edge midpoint, or sole centre) is the
 // contact point C, assumed fixed on the floor (no slip) until the contact feature changes, when it
-// is re-anchored where it is estimated to be. Velocities by first-order low-pass filtered finite
-// differences (joint velocities measured where the backend has them). The estimator of the
-// `nao_hardware` profile and the only one a real robot can run.
+// is re-anchored where it is estimated to be. The feature comes from the foot's FSRs by the
+// paper's edge/vertex rule (fsr_contact.h); where the rule says nothing (no FSR ON: the sole pivots
+// outside the sensors; three ON) from the sole's lowest points in the IMU attitude. Velocities by
+// first-order low-pass filtered finite differences (joint velocities measured where the backend has
+// them). The estimator of the `nao_hardware` profile and the only one a real robot can run.
 //
 // Reads:   SensorFrame (never GroundTruth). Writes: RobotState. Params: ImuFsrEstimatorConfig.
 #pragma once
@@ -12,6 +14,7 @@
 #include <memory>
 
 #include "controller/estimation/estimator.h"
+#include "controller/estimation/fsr_contact.h"
 #include "controller/estimation/robot_state_writer.h"
 
 namespace safefall {
@@ -22,6 +25,8 @@ struct ImuFsrEstimatorConfig {
   double edge_tolerance_m = 0.003;      // two lowest corners within this: edge contact
   double velocity_filter_tau_s = 0.02;  // low-pass time constant of finite-difference rates
   double anchor_switch_ratio = 1.5;     // the other foot must carry this × more to become anchor
+  bool contact_from_fsr = true;         // the paper's FSR edge/vertex rule; false: geometry only
+  FsrContactRule fsr_rule;
 };
 
 class ImuFsrEstimator final : public Estimator {
@@ -31,6 +36,10 @@ class ImuFsrEstimator final : public Estimator {
   // `truth` is ignored: this estimator uses only what a real robot measures.
   void Reset(const SensorFrame& sensors, const GroundTruth* truth, RobotState& out) override;
   void Update(const SensorFrame& sensors, const GroundTruth* truth, RobotState& out) override;
+  // The anchor foot (Side index) and its contact feature (fsr_contact.h numbering) of the last
+  // Update; -1 before the first.
+  int anchor_side() const { return anchor_side_; }
+  int contact_feature() const { return anchor_feature_; }
 
  private:
   ImuFsrEstimatorConfig config_;
