@@ -20,6 +20,7 @@ void ImuFsrEstimator::Reset(const SensorFrame& sensors, const GroundTruth* truth
   first_ = true;
   anchor_side_ = -1;
   anchor_feature_ = -1;
+  yaw_.Reset();
   qdot_filtered_ = {};
   v_W_torso_filtered_.setZero();
   writer_.Reset();
@@ -35,11 +36,11 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
   in.fsr_N = sensors.fsr_N;
   SolverData& data = writer_.data();
   const RobotModel& model = writer_.model();
-  const double yaw = sensors.has_yaw ? sensors.yaw_rad : 0.0;
-  const Eigen::Matrix3d R_W_T = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                                 Eigen::AngleAxisd(sensors.pitch_rad, Eigen::Vector3d::UnitY()) *
-                                 Eigen::AngleAxisd(sensors.roll_rad, Eigen::Vector3d::UnitX()))
-                                    .toRotationMatrix();
+  // The torso's level frame (roll and pitch); the yaw is added below.
+  const Eigen::Matrix3d R_level_T =
+      (Eigen::AngleAxisd(sensors.pitch_rad, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(sensors.roll_rad, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   UpdateKinematics(model, data, sensors.q_rad, KinematicsDetail::kFramesAndCom);
   // Anchor foot: the one with more FSR force, with hysteresis (a switch needs
   // anchor_switch_ratio × the current foot's force) so equal loading does not flip it each tick.
@@ -50,12 +51,13 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
     const int other = 1 - anchor_side_;
     side = force[other] > config_.anchor_switch_ratio * force[anchor_side_] ? other : anchor_side_;
   }
-  // Sole corners in the attitude frame (torso at the origin, world-oriented).
-  auto corners = [&](int foot) {
+  // Sole corners in a frame with the torso at the origin and the orientation R (their heights do
+  // not depend on the yaw).
+  auto corners_in = [&](const Eigen::Matrix3d& R, int foot) {
     const Side s = foot == 0 ? Side::kLeft : Side::kRight;
     const Eigen::Isometry3d& X_T_A = FootPose_T(data, s);
     std::array<Eigen::Vector3d, 4> c;
-    for (int i = 0; i < 4; ++i) c[i] = R_W_T * (X_T_A * model.Sole(s).corners_A[i]);
+    for (int i = 0; i < 4; ++i) c[i] = R * (X_T_A * model.Sole(s).corners_A[i]);
     return c;
   };
   // Contact feature: 0–3 the lowest corner, 4 + i the lowest edge (i, i + 1), 8 flat (centre).
@@ -76,7 +78,6 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
     if (feature >= 4) return 0.5 * (c[feature - 4] + c[(feature - 3) % 4]);
     return c[feature];
   };
-  const std::array<Eigen::Vector3d, 4> c_new = corners(side);
   int feature = kContactFeatureUnknown;
   if (config_.contact_from_fsr) {
     const int first = side == 0 ? kLFsrFL : kRFsrFL;
@@ -84,7 +85,20 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
                                  sensors.fsr_N[first + 2], sensors.fsr_N[first + 3]},
                                 config_.fsr_rule);
   }
-  if (feature == kContactFeatureUnknown) feature = lowest_feature(c_new);
+  if (feature == kContactFeatureUnknown) feature = lowest_feature(corners_in(R_level_T, side));
+  const double dt = first_ ? 0.0 : sensors.time_s - last_time_s_;
+  // Yaw: the extra IMU's, or tracked from the gyro and the flat loaded anchor foot (GyroYaw).
+  double yaw = sensors.yaw_rad;
+  if (!sensors.has_yaw) {
+    const bool flat = feature == kContactFeatureFlat && force[side] >= config_.yaw_hold_min_force_N;
+    const Eigen::Vector3d x_level_A =
+        R_level_T * FootPose_T(data, side == 0 ? Side::kLeft : Side::kRight).rotation().col(0);
+    yaw = yaw_.Update(dt, sensors.gyro_T_rad_s, sensors.roll_rad, sensors.pitch_rad,
+                      flat ? side : -1, std::atan2(x_level_A.y(), x_level_A.x()));
+  }
+  const Eigen::Matrix3d R_W_T = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * R_level_T;
+  auto corners = [&](int foot) { return corners_in(R_W_T, foot); };
+  const std::array<Eigen::Vector3d, 4> c_new = corners(side);
   const Eigen::Vector3d p_C = point_of(c_new, feature);
   if (anchor_side_ < 0) {
     // First tick: torso above the world origin (x, y unknown without ground truth).
@@ -100,7 +114,6 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
   anchor_side_ = side;
   anchor_feature_ = feature;
 
-  const double dt = first_ ? 0.0 : sensors.time_s - last_time_s_;
   const double k = FilterGain(dt, config_.velocity_filter_tau_s);
   if (dt > 0.0) {
     v_W_torso_filtered_ += k * ((p_W_T - last_p_W_torso_) / dt - v_W_torso_filtered_);

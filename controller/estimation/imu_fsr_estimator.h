@@ -1,5 +1,6 @@
 // ImuFsrEstimator: RobotState from the sensors a NAO has (paper §IV-B, Eq. 10–13): torso attitude
-// from the IMU (roll, pitch, and yaw if the extra IMU gives it, else 0), position from the anchor
+// from the IMU (roll, pitch, and yaw if the extra IMU gives it, else tracked from the gyro and a
+// flat loaded foot: GyroYaw, the world then being the initial feet frame), position from the anchor
 // foot — the FSR-loaded foot's contact feature (vertex, edge midpoint, or sole centre) is the
 // contact point C, assumed fixed on the floor (no slip) until the contact feature changes, when it
 // is re-anchored where it is estimated to be. The feature comes from the foot's FSRs by the
@@ -15,6 +16,7 @@
 
 #include "controller/estimation/estimator.h"
 #include "controller/estimation/fsr_contact.h"
+#include "controller/estimation/gyro_yaw.h"
 #include "controller/estimation/robot_state_writer.h"
 
 namespace safefall {
@@ -27,6 +29,7 @@ struct ImuFsrEstimatorConfig {
   double anchor_switch_ratio = 1.5;     // the other foot must carry this × more to become anchor
   bool contact_from_fsr = true;         // the paper's FSR edge/vertex rule; false: geometry only
   FsrContactRule fsr_rule;
+  double yaw_hold_min_force_N = 10.0;  // a flat anchor foot this loaded holds the yaw (GyroYaw)
 };
 
 class ImuFsrEstimator final : public Estimator {
@@ -44,6 +47,7 @@ class ImuFsrEstimator final : public Estimator {
  private:
   ImuFsrEstimatorConfig config_;
   RobotStateWriter writer_;
+  GyroYaw yaw_;  // without a yaw sensor
   bool first_ = true;
   double last_time_s_ = 0.0;
   JointVector last_q_rad_{};

@@ -220,16 +220,33 @@ struct FakeNao::Impl {
     ++frames_sent;
   }
 
+  // A force on a body, or the paper's linear actuator (kind "actuator": a rod at the body's CoM
+  // height, or height_m, moving at speed_mps over at most stroke_m, retracted by push_end).
   json Push(const json& r, std::string* error) {
     PushSpec p;
+    p.kind = r.value("kind", std::string("force"));
     p.heading_deg = r.value("heading_deg", 0.0);
     p.force_N = r.value("force_N", 0.0);
     p.duration_s = r.value("duration_s", 0.1);
+    p.speed_mps = r.value("speed_mps", 0.0);
+    p.stroke_m = r.value("stroke_m", 0.0);
     p.body = r.value("body", std::string("torso"));
     if (r.contains("height_m")) p.height_m = r.value("height_m", 0.0);
-    if (!(p.force_N >= 0 && p.force_N <= 500) || !(p.duration_s > 0 && p.duration_s <= 5) ||
-        !std::isfinite(p.heading_deg)) {
-      *error = "push needs force_N 0-500, duration_s 0-5 and a finite heading_deg";
+    if (p.kind != "force" && p.kind != "actuator") {
+      *error = "push kind must be force or actuator";
+      return nullptr;
+    }
+    if (!(p.duration_s > 0 && p.duration_s <= 5) || !std::isfinite(p.heading_deg)) {
+      *error = "push needs duration_s 0-5 and a finite heading_deg";
+      return nullptr;
+    }
+    if (!p.IsActuator() && !(p.force_N >= 0 && p.force_N <= 500)) {
+      *error = "a force push needs force_N 0-500";
+      return nullptr;
+    }
+    if (p.IsActuator() &&
+        !(p.speed_mps > 0 && p.speed_mps <= 2 && p.stroke_m > 0 && p.stroke_m <= 0.5)) {
+      *error = "an actuator push needs speed_mps in (0, 2] and stroke_m in (0, 0.5]";
       return nullptr;
     }
     const mjModel* m = world->model();
@@ -241,8 +258,16 @@ struct FakeNao::Impl {
     Eigen::Vector3d p_W(world->data()->xipos + 3 * body);
     if (p.height_m) p_W.z() = *p.height_m;
     const Eigen::Vector2d dir = DirectionFromHeadingDeg(p.heading_deg);
-    world->StartPush(body, Eigen::Vector3d(p.force_N * dir.x(), p.force_N * dir.y(), 0.0), p_W,
-                     p.duration_s);
+    if (p.IsActuator()) {
+      if (!world->StartRodPush(p_W, Eigen::Vector3d(dir.x(), dir.y(), 0.0), p.speed_mps, p.stroke_m,
+                               p.duration_s)) {
+        *error = "a rod at this height and heading does not meet the robot";
+        return nullptr;
+      }
+    } else {
+      world->StartPush(body, Eigen::Vector3d(p.force_N * dir.x(), p.force_N * dir.y(), 0.0), p_W,
+                       p.duration_s);
+    }
     TrialRequest request;
     request.pose = pose;
     request.push = p;

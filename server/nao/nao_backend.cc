@@ -14,6 +14,7 @@
 #include "controller/fall/fall_controller.h"
 #include "server/backend/control_loop.h"
 #include "server/backend/snapshot_support.h"
+#include "server/nao/estimated_scene.h"
 #include "server/nao/fake_nao_control.h"
 #include "server/nao/nao_robot.h"
 #include "server/nao/robot_trial.h"
@@ -24,6 +25,7 @@ namespace {
 
 constexpr double kFakeControlTimeout_s = 0.5;  // a fake NAO answers within a few of its cycles
 constexpr double kFallenLean_rad = 0.5;        // tilted this far: fallen (the bridge's limp tilt)
+constexpr double kBodyOnFloor_m = 0.0;         // an estimated non-foot geom this low: on the floor
 
 ApiError Conflict(const std::string& message, const std::string& field = {}) {
   return ApiError{"conflict", message, field};
@@ -129,9 +131,9 @@ struct NaoBackend::Impl {
     if (std::optional<TrialResult> r = trial.Take()) {
       if (r->fall_heading_deg) {
         std::fprintf(stderr,
-                     "safefall serve: live trial: fell toward %.1f deg (torso tilt turned by "
-                     "the gyro yaw %.1f deg; yaw-free CoM estimate %.1f deg)\n",
-                     *r->fall_heading_deg, trial.yaw_deg(), trial.com_heading_deg());
+                     "safefall serve: live trial: fell toward %.1f deg (estimated CoM "
+                     "displacement; torso tilted toward %.1f deg, yawed %.1f deg at the end)\n",
+                     *r->fall_heading_deg, trial.tilt_heading_deg(), trial.yaw_deg());
       }
       trial_fell = r->fell;
       finished = std::move(r);
@@ -158,15 +160,7 @@ struct NaoBackend::Impl {
   std::vector<BodyPose> BodyPoses() const {
     std::vector<BodyPose> out;
     const mjModel* m = scene->model.get();
-    const RobotState& s = controller->state();
-    mju_zero(fk->qpos, m->nq);
-    for (int i = 0; i < 3; ++i) fk->qpos[i] = s.p_W_torso[i];
-    fk->qpos[3] = s.R_W_torso.w();
-    fk->qpos[4] = s.R_W_torso.x();
-    fk->qpos[5] = s.R_W_torso.y();
-    fk->qpos[6] = s.R_W_torso.z();
-    for (int j = 0; j < kNumJoints; ++j) fk->qpos[scene->joint_qpos[j]] = s.q_rad[j];
-    mj_kinematics(m, fk);
+    PoseSceneByEstimate(*scene, controller->state(), fk);
     for (int b = scene->robot_first_body; b < m->nbody; ++b) {
       if (b == scene->rod_body) continue;
       const char* name = mj_id2name(m, mjOBJ_BODY, b);
@@ -185,7 +179,9 @@ struct NaoBackend::Impl {
     if (!loop->Control()) return;  // link lost (emitted once by the loop)
     const double t = Now();
     if (trial.active()) {  // after the command went out: not in the frame-to-command time
-      trial.Tick(t, controller->state(), controller->status(), BodyPoses());
+      const std::vector<BodyPose> bodies = BodyPoses();  // poses fk too
+      trial.Tick(t, controller->state(), controller->status(), bodies,
+                 NonFootBodyOnFloor(*scene, fk, kBodyOnFloor_m));
       if (!trial.active()) TakeTrial();
     }
   }
@@ -363,10 +359,11 @@ void NaoBackend::FillSnapshot(Snapshot& out) const {
   if (s.push_end_s > out.time_s) {
     PushStatus p;
     p.active = true;
-    p.kind = "force";
+    p.kind = s.last_push.kind;
     p.heading_deg = s.last_push.heading_deg;
     p.force_N = s.last_push.force_N;
-    p.p_W_application = state.p_W_com;
+    p.speed_mps = s.last_push.speed_mps;
+    p.p_W_application = state.p_W_com;  // estimated: the robot's, not the rod's
     out.push = p;
   }
   const LinkHealth h = s.robot.link().Health();
@@ -541,11 +538,6 @@ int NaoBackend::Push(const PushSpec& push, ApiError* error) {
                                 "--robot-control PORT, is pushed through the API)");
     return 0;
   }
-  if (push.IsActuator()) {
-    *error =
-        ApiError{"conflict", "the fake NAO is pushed with a force only (kind \"force\")", "kind"};
-    return 0;
-  }
   if (s.moving) {
     *error = Conflict("push refused: the robot is moving to a pose");
     return 0;
@@ -555,10 +547,16 @@ int NaoBackend::Push(const PushSpec& push, ApiError* error) {
     return 0;
   }
   nlohmann::json request = {{"op", "push"},
+                            {"kind", push.kind},
                             {"heading_deg", push.heading_deg},
-                            {"force_N", push.force_N},
                             {"duration_s", push.duration_s},
                             {"body", push.body}};
+  if (push.IsActuator()) {  // the paper's linear actuator, a rod in the fake NAO's world
+    request["speed_mps"] = push.speed_mps;
+    request["stroke_m"] = push.stroke_m;
+  } else {
+    request["force_N"] = push.force_N;
+  }
   if (push.height_m) request["height_m"] = *push.height_m;
   nlohmann::json reply;
   std::string message;

@@ -11,8 +11,9 @@
 //
 // Operations (capabilities()): reset = a slow move to the pose with stiffness on, which also
 // rearms the bridge's latched safe state (refused while the robot is fallen, falling or already
-// moving; a fake NAO is first put back in the pose through its control channel); push only with
-// a fake NAO's control channel (a real robot answers 409 with the reason); e-stop at once
+// moving; a fake NAO is first put back in the pose through its control channel); push (a force or
+// the paper's linear actuator, a rod in the fake NAO's world) only with a fake NAO's control
+// channel (a real robot answers 409 with the reason); e-stop at once
 // (EmergencyStop: stiffness 0, latched at the bridge until a reset); no pause; objects are for
 // the planner and drawn, not simulated.
 //

@@ -19,8 +19,6 @@ void RobotTrialRecorder::Start(double t_s, const RobotState& state, const TrialR
   start_s_ = t_s;
   next_sample_s_ = next_frame_s_ = t_s;
   p_W_com_start_ = p_W_com_last_ = state.p_W_com;
-  yaw_rad_ = 0.0;
-  last_t_s_ = -1.0;
   AddEvent(t_s, first_event);
 }
 
@@ -29,21 +27,9 @@ void RobotTrialRecorder::AddEvent(double t_s, const std::string& event, const st
 }
 
 void RobotTrialRecorder::Tick(double t_s, const RobotState& state, const FallStatus& status,
-                              const std::vector<BodyPose>& bodies) {
+                              const std::vector<BodyPose>& bodies, bool non_foot_body_down) {
   if (!active_) return;
   p_W_com_last_ = state.p_W_com;
-  // Yaw since the start, from the gyro (the NAO's attitude filter gives none): the ZYX Euler yaw
-  // rate from the body rates, roll and pitch (the estimate's attitude is yaw-free).
-  if (last_t_s_ >= 0.0) {
-    const Eigen::Matrix3d R = state.R_W_torso.toRotationMatrix();
-    const Eigen::Vector3d omega_T = R.transpose() * state.omega_W_torso;
-    const double roll = std::atan2(R(2, 1), R(2, 2));
-    const double cos_pitch = std::max(1e-3, std::sqrt(R(2, 1) * R(2, 1) + R(2, 2) * R(2, 2)));
-    const double yaw_rate =
-        (omega_T.y() * std::sin(roll) + omega_T.z() * std::cos(roll)) / cos_pitch;
-    yaw_rad_ += yaw_rate * (t_s - last_t_s_);
-  }
-  last_t_s_ = t_s;
   if (t_s + 1e-9 >= next_sample_s_) {
     TrackSample s;
     s.t_s = t_s - start_s_;
@@ -64,7 +50,7 @@ void RobotTrialRecorder::Tick(double t_s, const RobotState& state, const FallSta
     result_.trigger_time_s = *status.trigger_time_s - start_s_;
     result_.predicted_time_to_fall_s = status.time_to_fall_s;
   }
-  const bool fallen = status.phase == FallPhase::kFallen ||
+  const bool fallen = non_foot_body_down || status.phase == FallPhase::kFallen ||
                       state.p_W_com.z() < config_.fallen_com_height_fraction * p_W_com_start_.z() ||
                       state.lean_rad > config_.fallen_lean_rad;
   if (fallen) {
@@ -74,21 +60,17 @@ void RobotTrialRecorder::Tick(double t_s, const RobotState& state, const FallSta
   }
 }
 
-double RobotTrialRecorder::yaw_deg() const { return yaw_rad_ * kDegPerRad; }
-
 void RobotTrialRecorder::Finish(double t_s, const RobotState& state, const FallStatus& status,
                                 bool fell) {
   result_.fell = fell;
   result_.fall_end_time_s = t_s - start_s_;
   const Eigen::Vector3d d = state.p_W_com - p_W_com_start_;
   com_heading_deg_ = HeadingDegFromVector(d.head<2>());
-  // The direction the torso tipped to (its z axis on the ground plane, from the IMU attitude,
-  // turned by the yaw): measured, while the CoM displacement is an estimate in the turning frame.
-  const Eigen::Vector3d z_W = Eigen::AngleAxisd(yaw_rad_, Eigen::Vector3d::UnitZ()) *
-                              (state.R_W_torso * Eigen::Vector3d::UnitZ());
-  tilt_heading_deg_ = HeadingDegFromVector(z_W.head<2>());
+  const Eigen::Matrix3d R = state.R_W_torso.toRotationMatrix();
+  tilt_heading_deg_ = HeadingDegFromVector(R.col(2).head<2>());
+  yaw_deg_ = std::atan2(R(1, 0), R(0, 0)) * kDegPerRad;
   if (fell) {
-    result_.fall_heading_deg = tilt_heading_deg_;
+    result_.fall_heading_deg = com_heading_deg_;
     const double from_s = result_.trigger_time_s ? *result_.trigger_time_s : 0.0;
     result_.time_to_fall_s = *result_.fall_end_time_s - from_s;
     AddEvent(t_s, "fallen");

@@ -16,6 +16,7 @@
 #include "controller/heading.h"
 #include "lift_right_push.h"
 #include "nao_processes.h"
+#include "server/nao/estimated_scene.h"
 #include "server/nao/nao_robot.h"
 #include "server/nao/robot_trial.h"
 #include "server/sim/simulation.h"
@@ -23,15 +24,12 @@
 namespace safefall {
 namespace {
 
-using testing::kLiftPush_N;
-using testing::LiftRightRequest;
-
 struct RobotRun {
   TrialResult trial;
   nlohmann::json fake_state;  // the fake NAO's ground truth at the end
   double max_work_s = 0.0;    // frame in → command out, the largest
   int frames = 0;
-  double com_heading_deg = 0.0;  // of the estimated CoM displacement
+  double tilt_heading_deg = 0.0;  // of the estimated torso tilt at the end
 };
 
 // The live loop of a robot backend, in miniature: one controller tick per robot frame.
@@ -63,6 +61,14 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
   controller->Reset(sensors, nullptr, sensors.q_rad);
   JointCommand command;
   RobotTrialRecorder trial;
+  // The scene posed by the estimate: the trial ends at a non-foot body on the floor, as the
+  // server's does.
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
+  if (!scene) {
+    ADD_FAILURE() << error;
+    return false;
+  }
+  std::unique_ptr<mjData, void (*)(mjData*)> fk(mj_makeData(scene->model.get()), mj_deleteData);
   // Settle 0.3 s, then push.
   const double t_start = robot.latest().t_robot_s;
   bool pushed = false, released = false;
@@ -83,10 +89,17 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
     const double t = robot.latest().t_robot_s - t_start;
     const FallStatus& status = controller->status();
     if (!pushed && t >= 0.3) {
-      const auto r = rig.Control({{"op", "push"},
-                                  {"heading_deg", request.push.heading_deg},
-                                  {"force_N", request.push.force_N},
-                                  {"duration_s", request.push.duration_s}});
+      nlohmann::json push = {{"op", "push"},
+                             {"kind", request.push.kind},
+                             {"heading_deg", request.push.heading_deg},
+                             {"duration_s", request.push.duration_s}};
+      if (request.push.IsActuator()) {
+        push["speed_mps"] = request.push.speed_mps;
+        push["stroke_m"] = request.push.stroke_m;
+      } else {
+        push["force_N"] = request.push.force_N;
+      }
+      const auto r = rig.Control(push);
       if (!r.value("ok", false)) {
         ADD_FAILURE() << r.dump();
         return false;
@@ -108,7 +121,8 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
       last_phase = status.phase;
     }
     if (pushed) {
-      trial.Tick(t, controller->state(), status, {});
+      PoseSceneByEstimate(*scene, controller->state(), fk.get());
+      trial.Tick(t, controller->state(), status, {}, NonFootBodyOnFloor(*scene, fk.get(), 0.0));
       if (!trial.active()) break;
     }
     if (t > 10.0) {
@@ -116,7 +130,7 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
       return false;
     }
   }
-  out->com_heading_deg = trial.com_heading_deg();
+  out->tilt_heading_deg = trial.tilt_heading_deg();
   out->trial = *trial.Take();
   // Let the fake NAO's own (ground-truth) trial finish too: keep commanding until it reports it.
   for (int i = 0; i < 300; ++i) {
@@ -130,8 +144,12 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
   return true;
 }
 
-TEST(NaoEndToEnd, LiftRightThroughTheFakeNaoMatchesTheSimulator) {
-  const TrialRequest request = LiftRightRequest();
+// The paper's push (a linear actuator, PaperLiftRightRequest) through the fake NAO: the fall
+// itself (the fake NAO's ground truth) lands within 10° of the simulator backend's trial of the
+// same push, and the controller's estimate of it (the trial recorded without ground truth) within
+// 5° of that truth.
+TEST(NaoEndToEnd, PaperLiftRightThroughTheFakeNaoMatchesTheSimulator) {
+  const TrialRequest request = testing::PaperLiftRightRequest();
   TrialResult sim;
   ApiError sim_error;
   ASSERT_TRUE(RunTrial(request, DefaultModelDir(), &sim, &sim_error)) << sim_error.message;
@@ -148,17 +166,13 @@ TEST(NaoEndToEnd, LiftRightThroughTheFakeNaoMatchesTheSimulator) {
   ASSERT_TRUE(run.fake_state.contains("trial")) << run.fake_state.dump();
   const double truth_deg = run.fake_state["trial"].value("fall_heading_deg", 999.0);
   std::printf(
-      "lift-right %.1f N: simulator %.1f deg, fake NAO trial (estimated CoM) %.1f deg, fake NAO "
-      "ground truth %.1f deg (estimated CoM displacement %.1f deg); server work per frame max "
-      "%.3f ms over %d frames\n",
-      kLiftPush_N, *sim.fall_heading_deg, *run.trial.fall_heading_deg, truth_deg,
-      run.com_heading_deg, run.max_work_s * 1e3, run.frames);
-  // The fall itself (the fake NAO's ground truth) lands near the simulator backend's trial of
-  // the same push. 20 deg, not 10: the fake NAO's sensor noise and the real sockets' timing move
-  // the trigger by a cycle or two, and this force push is sensitive to it (ground truth measured
-  // 16.7-34.7 deg over a day's runs against the simulator's 19.9 deg). The 10 deg aim is asserted
-  // on the server's own recorded trial in NaoServe.LiftRight* (13.8-24.0 deg measured).
-  EXPECT_LE(HeadingDistanceDeg(truth_deg, *sim.fall_heading_deg), 20.0);
+      "paper lift-right (rod %.2f m/s): simulator %.1f deg, fake NAO trial (estimated CoM) %.1f "
+      "deg, fake NAO ground truth %.1f deg (estimated torso tilt at the end %.1f deg); server "
+      "work per frame max %.3f ms over %d frames\n",
+      request.push.speed_mps, *sim.fall_heading_deg, *run.trial.fall_heading_deg, truth_deg,
+      run.tilt_heading_deg, run.max_work_s * 1e3, run.frames);
+  EXPECT_LE(HeadingDistanceDeg(truth_deg, *sim.fall_heading_deg), 10.0);
+  EXPECT_LE(HeadingDistanceDeg(*run.trial.fall_heading_deg, truth_deg), 5.0);
   EXPECT_GT(run.trial.com_track.size(), 10u);  // the estimated CoM track is recorded
 }
 

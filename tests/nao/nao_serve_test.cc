@@ -80,21 +80,88 @@ struct ServeRig {
   }
 };
 
-// The paper's lift-right push (lift_right_push.h) as the live API takes it.
-json LiftRightPush() {
-  const PushSpec p = LiftRightRequest().push;
-  return json{{"heading_deg", p.heading_deg},
-              {"force_N", p.force_N},
-              {"duration_s", p.duration_s},
-              {"release_on_trigger", p.release_on_trigger}};
+// A push of lift_right_push.h as the live API takes it.
+json PushJson(const PushSpec& p) {
+  json j = {{"kind", p.kind},
+            {"heading_deg", p.heading_deg},
+            {"duration_s", p.duration_s},
+            {"release_on_trigger", p.release_on_trigger}};
+  if (p.IsActuator()) {
+    j["speed_mps"] = p.speed_mps;
+    j["stroke_m"] = p.stroke_m;
+  } else {
+    j["force_N"] = p.force_N;
+  }
+  return j;
 }
+json LiftRightPush() { return PushJson(LiftRightRequest().push); }
 
-// The simulator backend's trial of the same push.
-TrialResult SimulatorLiftRight() {
+// The simulator backend's trial of the same request.
+TrialResult SimulatorTrial(const TrialRequest& request) {
   TrialResult result;
   ApiError error;
-  EXPECT_TRUE(RunTrial(LiftRightRequest(), DefaultModelDir(), &result, &error)) << error.message;
+  EXPECT_TRUE(RunTrial(request, DefaultModelDir(), &result, &error)) << error.message;
   return result;
+}
+
+// The live trial of `request` through `serve --robot`: the controller armed as the request says,
+// the push through the API, the trial as the server recorded it (estimated, no ground truth) and
+// the fake NAO's own ground truth of the same fall.
+struct LiveRun {
+  json trial;
+  double live_deg = NAN, truth_deg = NAN;
+  json robot;
+};
+
+void RunLive(const ServeRig& s, const TrialRequest& request, LiveRun* out) {
+  ASSERT_TRUE(s.WaitForSafety("active", 5.0));
+  // Disarmed, a push is still taken (the fake NAO is pushed), but arm first: the paper's run.
+  const json controller = {
+      {"enabled", true},
+      {"support_action", std::string(SupportActionName(request.controller.support_action))},
+      {"trigger_lean_deg", request.controller.trigger_lean_deg}};
+  const HttpResult arm = Put(s.port, "/api/v1/controller", controller.dump());
+  ASSERT_EQ(arm.status, 200) << arm.body;
+  EXPECT_TRUE(s.Health()["controller_enabled"].get<bool>());
+  WsClient ws;
+  ASSERT_EQ(ws.Connect(s.port), 101);
+  std::this_thread::sleep_for(300ms);  // settle, as the simulator's trial does before its push
+  const HttpResult push = Post(s.port, "/api/v1/push", PushJson(request.push).dump());
+  ASSERT_EQ(push.status, 200) << push.body;
+  std::vector<std::string> events;
+  auto done = ws.ReadUntil(
+      [](const json& j) {
+        return j.value("type", "") == "event" && j.value("event", "") == "trial_done";
+      },
+      20s,
+      [&](const json& j) {
+        if (j.value("type", "") == "event") events.push_back(j.value("event", ""));
+      });
+  ASSERT_TRUE(done) << "no trial_done within 20 s";
+  EXPECT_NE(std::find(events.begin(), events.end(), "fall_detected"), events.end());
+  EXPECT_NE(std::find(events.begin(), events.end(), "action_started"), events.end());
+  out->trial =
+      Get(s.port, "/api/v1/trials/" + std::to_string((*done)["trial_id"].get<int>())).Json();
+  const json& trial = out->trial;
+  ASSERT_TRUE(trial.is_object()) << done->dump();
+  EXPECT_EQ(trial["source"], "live");
+  EXPECT_TRUE(trial["fell"].get<bool>()) << trial.dump().substr(0, 2000);
+  EXPECT_EQ(trial["support_action_used"], "lift_right");
+  EXPECT_GT(trial["com_track"].size(), 10u);  // the estimated CoM track
+  ASSERT_TRUE(trial["fall_heading_deg"].is_number()) << trial.dump().substr(0, 2000);
+  out->live_deg = trial["fall_heading_deg"].get<double>();
+  // The fake NAO's own ground truth of the same fall.
+  json truth;
+  for (int i = 0; i < 100 && !truth.contains("trial"); ++i) {
+    truth = s.rig.Control({{"op", "state"}});
+    if (!truth.contains("trial")) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(truth.contains("trial")) << truth.dump();
+  out->truth_deg = truth["trial"].value("fall_heading_deg", std::nan(""));
+  std::printf("fall end: live trial %.3f s after its push, fake NAO's truth %.3f s\n",
+              trial.value("fall_end_time_s", std::nan("")),
+              truth["trial"].value("fall_end_time_s", std::nan("")));
+  out->robot = s.Robot()["robot"];
 }
 
 TEST(NaoServe, HealthNamesTheRobotAndTheControllerStartsDisarmed) {
@@ -155,67 +222,57 @@ TEST(NaoServe, PushWithoutTheFakeNaoControlChannelIsRefused) {
   EXPECT_NE(push.body.find("by hand"), std::string::npos) << push.body;
 }
 
-TEST(NaoServe, LiftRightPushGivesALiveTrialMatchingTheSimulator) {
-  const TrialResult sim = SimulatorLiftRight();
+// The paper's push, a linear actuator (PaperLiftRightRequest): the live trial's heading within
+// the issue's 10 deg of the simulator backend's trial of the same push, and within 5 deg of the
+// fake NAO's true fall.
+TEST(NaoServe, PaperLiftRightPushGivesALiveTrialMatchingTheSimulator) {
+  const TrialRequest request = PaperLiftRightRequest();
+  const TrialResult sim = SimulatorTrial(request);
   ASSERT_TRUE(sim.fell);
   ASSERT_TRUE(sim.fall_heading_deg);
-
   // The heading is judged here, not the link: on a loaded machine the bridge (a Python process)
   // can miss 2.5 cycles, which would end the trial as "link lost" (tested below).
   ServeRig s(true, {"--link-lost-cycles", "8"});
   ASSERT_TRUE(s.ok());
-  ASSERT_TRUE(s.WaitForSafety("active", 5.0));
-  // Disarmed, a push is still taken (the fake NAO is pushed), but arm first: the paper's run.
-  const HttpResult arm =
-      Put(s.port, "/api/v1/controller", R"({"enabled":true,"support_action":"lift_right"})");
-  ASSERT_EQ(arm.status, 200) << arm.body;
-  EXPECT_TRUE(s.Health()["controller_enabled"].get<bool>());
-  WsClient ws;
-  ASSERT_EQ(ws.Connect(s.port), 101);
-  std::this_thread::sleep_for(300ms);  // settle, as the simulator's trial does before its push
-  const HttpResult push = Post(s.port, "/api/v1/push", LiftRightPush().dump());
-  ASSERT_EQ(push.status, 200) << push.body;
-  std::vector<std::string> events;
-  auto done = ws.ReadUntil(
-      [](const json& j) {
-        return j.value("type", "") == "event" && j.value("event", "") == "trial_done";
-      },
-      20s,
-      [&](const json& j) {
-        if (j.value("type", "") == "event") events.push_back(j.value("event", ""));
-      });
-  ASSERT_TRUE(done) << "no trial_done within 20 s";
-  EXPECT_NE(std::find(events.begin(), events.end(), "fall_detected"), events.end());
-  EXPECT_NE(std::find(events.begin(), events.end(), "action_started"), events.end());
-  const json trial =
-      Get(s.port, "/api/v1/trials/" + std::to_string((*done)["trial_id"].get<int>())).Json();
-  ASSERT_TRUE(trial.is_object()) << done->dump();
-  EXPECT_EQ(trial["source"], "live");
-  EXPECT_TRUE(trial["fell"].get<bool>()) << trial.dump().substr(0, 2000);
-  EXPECT_EQ(trial["support_action_used"], "lift_right");
-  EXPECT_GT(trial["com_track"].size(), 10u);  // the estimated CoM track
-  ASSERT_TRUE(trial["fall_heading_deg"].is_number()) << trial.dump().substr(0, 2000);
-  const double live_deg = trial["fall_heading_deg"].get<double>();
-  // The fake NAO's own ground truth of the same fall, for the record.
-  json truth;
-  for (int i = 0; i < 100 && !truth.contains("trial"); ++i) {
-    truth = s.rig.Control({{"op", "state"}});
-    if (!truth.contains("trial")) std::this_thread::sleep_for(50ms);
-  }
-  const double truth_deg = truth.contains("trial")
-                               ? truth["trial"].value("fall_heading_deg", std::nan(""))
-                               : std::nan("");
-  const json robot = s.Robot()["robot"];
+  LiveRun run;
+  RunLive(s, request, &run);
+  std::printf(
+      "serve --robot paper lift-right (rod %.2f m/s): live trial (estimated) %.1f deg, simulator "
+      "backend %.1f deg, fake NAO ground truth %.1f deg; server work per frame last %.3f ms, max "
+      "%.3f ms\n",
+      request.push.speed_mps, run.live_deg, *sim.fall_heading_deg, run.truth_deg,
+      run.robot["link"]["server_latency_s"].get<double>() * 1e3,
+      run.robot["link"]["server_latency_max_s"].get<double>() * 1e3);
+  EXPECT_LE(HeadingDistanceDeg(run.live_deg, *sim.fall_heading_deg), 10.0);
+  EXPECT_LE(HeadingDistanceDeg(run.live_deg, run.truth_deg), 5.0);
+}
+
+// The force push (LiftRightRequest), whose fall spreads widely: the server's estimate against
+// the fake NAO's own truth.
+TEST(NaoServe, LiftRightForcePushGivesALiveTrialMatchingTheRobotsFall) {
+  const TrialRequest request = LiftRightRequest();
+  const TrialResult sim = SimulatorTrial(request);
+  ASSERT_TRUE(sim.fell);
+  ASSERT_TRUE(sim.fall_heading_deg);
+  ServeRig s(true, {"--link-lost-cycles", "8"});
+  ASSERT_TRUE(s.ok());
+  LiveRun run;
+  RunLive(s, request, &run);
   std::printf(
       "serve --robot lift-right %.1f N: live trial (estimated) %.1f deg, simulator backend %.1f "
       "deg, fake NAO ground truth %.1f deg; server work per frame last %.3f ms, max %.3f ms\n",
-      kLiftPush_N, live_deg, *sim.fall_heading_deg, truth_deg,
-      robot["link"]["server_latency_s"].get<double>() * 1e3,
-      robot["link"]["server_latency_max_s"].get<double>() * 1e3);
-  // 15 deg, not the issue's 10: the estimated heading (torso tilt turned by the gyro-integrated
-  // yaw, no yaw sensor) measured 9.2-24.0 deg over about 20 runs and a CI run against the
-  // simulator's 19.9 deg (docs/nao.md *Measured*); most runs are within 10.
-  EXPECT_LE(HeadingDistanceDeg(live_deg, *sim.fall_heading_deg), 15.0);
+      kLiftPush_N, run.live_deg, *sim.fall_heading_deg, run.truth_deg,
+      run.robot["link"]["server_latency_s"].get<double>() * 1e3,
+      run.robot["link"]["server_latency_max_s"].get<double>() * 1e3);
+  // The server's estimate is the robot's true fall: the estimated CoM displacement in the
+  // initial feet frame (the estimator tracks the yaw, gyro_yaw.h) measured -0.7 to +1.5 deg from
+  // the fake NAO's ground truth over 10 runs (the torso tilt turned by a recorder-integrated yaw
+  // was 2.3-6.8 deg below it).
+  EXPECT_LE(HeadingDistanceDeg(run.live_deg, run.truth_deg), 5.0);
+  // Not compared with the simulator (printed only): this force push's fall itself spreads more
+  // than 10 deg — the fake NAO's truth 13.6-34.9 deg over 13 runs, and the simulator's own trial
+  // 15.4-38.4 deg over noise seeds 0-3 (20.2 deg for seed 0), so no bound on it would be honest.
+  // The paper's push above is the comparison with the simulator, at 10 deg.
 }
 
 TEST(NaoServe, EstopReachesTheBridgeAtOnceAndIsLatchedUntilAReset) {
