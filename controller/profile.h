@@ -12,6 +12,12 @@ namespace safefall {
 // The profile names of the API, the one list (Ideal(), NaoHardware(), FromName and the parser).
 inline constexpr std::array<std::string_view, 2> kProfileNames = {"ideal", "nao_hardware"};
 
+// The sole the (simulated) robot stands on, Table I "Foot shape": the box of the paper's
+// simulation, or the real foot's curved perimeter (the box's outline with rounded corners,
+// models/nao/SOURCES.md). The controller always assumes the box, as the paper's does (§IV-B).
+enum class FootShape { kRectangular, kCurved };
+inline constexpr std::array<std::string_view, 2> kFootShapeNames = {"rectangular", "curved"};
+
 struct Profile {
   std::string name{kProfileNames[0]};
   double control_period_s = 0.001;     // 1 kHz ideal, ≈ 1/30 s on the hardware
@@ -24,6 +30,7 @@ struct Profile {
   double yaw_drift_rad_s = 0.0;        // drift of the extra IMU's yaw
   double fsr_noise_N = 0.0;
   double torque_scale = 1.0;  // fraction of stall torque available (stall under load)
+  FootShape foot_shape = FootShape::kRectangular;
 
   bool operator==(const Profile&) const = default;
 
@@ -48,6 +55,7 @@ inline Profile Profile::NaoHardware() {
   p.yaw_drift_rad_s = 0.002;
   p.fsr_noise_N = 0.1;
   p.torque_scale = 0.8;
+  p.foot_shape = FootShape::kCurved;
   return p;
 }
 

@@ -44,6 +44,13 @@
       <default class="sole">
         <geom type="box" size="0.075 0.044 0.01" rgba="0.25 0.25 0.28 1"/>
       </default>
+      <!-- The curved sole (Table I "curved perimeter", profile foot_shape "curved"): the sole
+           box's outline with rounded corners, 4 vertical cylinders whose convex hull is the
+           rounded rectangle (SOURCES.md "Curved sole"). Off here (contype 0, invisible); the
+           scene loader swaps it for the box when a profile asks for it. -->
+      <default class="sole_curved">
+        <geom type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.25 0.28 0"/>
+      </default>
       <default class="fsr">
         <site type="box" size="0.039 0.0235 0.005" group="4" rgba="0.2 0.6 1 0.4"/>
       </default>
@@ -139,6 +146,11 @@
                             fullinertia="8.72911e-05 0.000353024 0.000412846 8.71925e-06 -2.10563e-06 3.73459e-07"/>
                   <!-- Sole box: bottom face at z = -0.04519 (FootHeight). -->
                   <geom name="l_sole" class="sole" pos="0.025 0.006 -0.03519"/>
+                  <!-- Curved sole: corners rounded 30 mm at the toe, 20 mm at the heel. -->
+                  <geom name="l_sole_curved_fl" class="sole_curved" size="0.030 0.01" pos="0.070 0.020 -0.03519"/>
+                  <geom name="l_sole_curved_fr" class="sole_curved" size="0.030 0.01" pos="0.070 -0.008 -0.03519"/>
+                  <geom name="l_sole_curved_rl" class="sole_curved" size="0.020 0.01" pos="-0.030 0.030 -0.03519"/>
+                  <geom name="l_sole_curved_rr" class="sole_curved" size="0.020 0.01" pos="-0.030 -0.018 -0.03519"/>
                   <!-- FSR quadrants: tile the sole (split at the box centre x 0.025, y 0.006),
                        3 mm larger than the sole on the outer edges, +-5 mm about the sole plane. -->
                   <site name="LFsrFL" class="fsr" pos="0.064 0.0295 -0.04519"/>
@@ -182,6 +194,10 @@
                   <inertial pos="0.02542 -0.0033 -0.03239" mass="0.17184"
                             fullinertia="8.71513e-05 0.000352156 0.000412125 -8.53992e-06 -2.35184e-06 -4.81708e-07"/>
                   <geom name="r_sole" class="sole" pos="0.025 -0.006 -0.03519"/>
+                  <geom name="r_sole_curved_fl" class="sole_curved" size="0.030 0.01" pos="0.070 0.008 -0.03519"/>
+                  <geom name="r_sole_curved_fr" class="sole_curved" size="0.030 0.01" pos="0.070 -0.020 -0.03519"/>
+                  <geom name="r_sole_curved_rl" class="sole_curved" size="0.020 0.01" pos="-0.030 0.018 -0.03519"/>
+                  <geom name="r_sole_curved_rr" class="sole_curved" size="0.020 0.01" pos="-0.030 -0.030 -0.03519"/>
                   <site name="RFsrFL" class="fsr" pos="0.064 0.0175 -0.04519"/>
                   <site name="RFsrFR" class="fsr" pos="0.064 -0.0295 -0.04519"/>
                   <site name="RFsrRL" class="fsr" pos="-0.014 0.0175 -0.04519"/>

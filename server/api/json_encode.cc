@@ -75,7 +75,8 @@ nlohmann::json ToJson(const Profile& p) {
               {"imu_angle_noise_rad", p.imu_angle_noise_rad},
               {"yaw_drift_rad_s", p.yaw_drift_rad_s},
               {"fsr_noise_N", p.fsr_noise_N},
-              {"torque_scale", p.torque_scale}};
+              {"torque_scale", p.torque_scale},
+              {"foot_shape", kFootShapeNames[static_cast<int>(p.foot_shape)]}};
 }
 
 nlohmann::json ToJson(const PushSpec& p) {

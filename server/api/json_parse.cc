@@ -332,11 +332,12 @@ bool ParseObjectListAt(const json& j, const Path& path, std::vector<ObjectSpec>*
 
 bool ParseProfileAt(const json& j, const Path& path, Profile* out, ApiError* error) {
   if (!RequireObject(j, path, error)) return false;
-  if (!RejectUnknown(j, path,
-                     {"profile", "control_period_s", "command_latency_s", "joint_velocities",
-                      "ground_truth_pose", "has_yaw", "joint_angle_noise_rad",
-                      "imu_angle_noise_rad", "yaw_drift_rad_s", "fsr_noise_N", "torque_scale"},
-                     error)) {
+  if (!RejectUnknown(
+          j, path,
+          {"profile", "control_period_s", "command_latency_s", "joint_velocities",
+           "ground_truth_pose", "has_yaw", "joint_angle_noise_rad", "imu_angle_noise_rad",
+           "yaw_drift_rad_s", "fsr_noise_N", "torque_scale", "foot_shape"},
+          error)) {
     return false;
   }
   const json* v;
@@ -373,6 +374,11 @@ bool ParseProfileAt(const json& j, const Path& path, Profile* out, ApiError* err
                              {"has_yaw", &p.has_yaw}};
   for (const BoolField& f : bools) {
     if ((v = Find(j, f.key)) && !ReadBool(*v, path.Child(f.key), f.dst, error)) return false;
+  }
+  if ((v = Find(j, "foot_shape"))) {
+    std::string shape;
+    if (!ReadEnum(*v, path.Child("foot_shape"), kFootShapeNames, &shape, error)) return false;
+    p.foot_shape = shape == kFootShapeNames[1] ? FootShape::kCurved : FootShape::kRectangular;
   }
   *out = std::move(p);
   return true;

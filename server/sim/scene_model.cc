@@ -25,6 +25,37 @@ bool ReadFile(const fs::path& path, std::string* out) {
   return true;
 }
 
+// Makes the soles of `shape` the feet's collision geoms (the robot's contype 2 / conaffinity 1,
+// drawn) and turns the other set off (no contact, alpha 0: the viewer skips it).
+bool SelectSoles(mjModel* m, FootShape shape, std::string* error) {
+  static constexpr const char* kBoxes[] = {"l_sole", "r_sole"};
+  static constexpr const char* kCorners[] = {"fl", "fr", "rl", "rr"};
+  const bool curved = shape == FootShape::kCurved;
+  auto set = [m](int g, bool on) {
+    m->geom_contype[g] = on ? 2 : 0;
+    m->geom_conaffinity[g] = on ? 1 : 0;
+    m->geom_rgba[4 * g + 3] = on ? 1.0f : 0.0f;
+  };
+  for (const char* box : kBoxes) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, box);
+    if (g < 0) {
+      *error = std::string("nao.xml has no sole geom '") + box + "'";
+      return false;
+    }
+    set(g, !curved);
+    for (const char* corner : kCorners) {
+      const std::string name = std::string(box) + "_curved_" + corner;
+      const int c = mj_name2id(m, mjOBJ_GEOM, name.c_str());
+      if (c < 0) {
+        *error = "nao.xml has no curved sole geom '" + name + "'";
+        return false;
+      }
+      set(c, curved);
+    }
+  }
+  return true;
+}
+
 // One static cylinder per object, standing on the floor. Names are generated (obj0, obj1, …) so
 // that user-supplied names never reach the XML.
 std::string ObjectGeomsXml(const std::vector<ObjectSpec>& objects) {
@@ -109,7 +140,7 @@ int SceneModel::ObjectOfGeom(int geom) const {
 
 std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
                                                  const std::vector<ObjectSpec>& objects,
-                                                 std::string* error) {
+                                                 std::string* error, FootShape foot_shape) {
   const fs::path dir(model_dir);
   std::string scene_xml, robot_xml;
   if (!ReadFile(dir / "scene.xml", &scene_xml)) {
@@ -132,7 +163,9 @@ std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
   // the first one's model instead of compiling (and racing on the temporary files) themselves.
   static std::mutex cache_mutex;
   static std::map<std::string, std::weak_ptr<const mjModel>> cache;
-  const std::string key = model_dir + '\n' + scene_xml;
+  const std::string key = model_dir + '\n' +
+                          std::string(kFootShapeNames[static_cast<int>(foot_shape)]) + '\n' +
+                          scene_xml;
   std::lock_guard<std::mutex> lock(cache_mutex);
   if (auto it = cache.find(key); it != cache.end()) {
     if (auto model = it->second.lock()) return Resolve(std::move(model), objects, error);
@@ -154,6 +187,12 @@ std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
   fs::remove_all(tmp, ec);
   if (!raw) {
     *error = std::string("MuJoCo could not load the model: ") + err;
+    return nullptr;
+  }
+  std::string sole_error;
+  if (!SelectSoles(raw, foot_shape, &sole_error)) {
+    mj_deleteModel(raw);
+    *error = sole_error;
     return nullptr;
   }
   std::shared_ptr<const mjModel> model(

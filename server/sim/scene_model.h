@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/profile.h"
 #include "controller/robot_interface.h"
 #include "server/backend/backend_types.h"
 
@@ -39,11 +40,14 @@ struct SceneModel {
   int ObjectOfGeom(int geom) const;
 };
 
-// Builds the scene for `objects` from model_dir/scene.xml. Returns nullptr and fills *error with
-// MuJoCo's message (or a missing-name message) on failure.
+// Builds the scene for `objects` from model_dir/scene.xml, the robot standing on `foot_shape`
+// soles (the box geoms l/r_sole, or the curved l/r_sole_curved_* cylinders: the other set neither
+// collides nor is drawn). Returns nullptr and fills *error with MuJoCo's message (or a
+// missing-name message) on failure.
 std::shared_ptr<const SceneModel> LoadSceneModel(const std::string& model_dir,
                                                  const std::vector<ObjectSpec>& objects,
-                                                 std::string* error);
+                                                 std::string* error,
+                                                 FootShape foot_shape = FootShape::kRectangular);
 
 // The scene for the viewer (GET /api/v1/model): bodies, drawable geoms (objects named
 // "object:<name>"), the controlled joints and their ranges.

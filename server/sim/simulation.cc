@@ -59,7 +59,7 @@ struct Simulation::Impl {
     controller->SetObjects(avoid);
   }
   bool Rebuild(const std::vector<ObjectSpec>& objects, const Profile& profile, std::string* error) {
-    auto new_scene = LoadSceneModel(options.model_dir, objects, error);
+    auto new_scene = LoadSceneModel(options.model_dir, objects, error, profile.foot_shape);
     if (!new_scene) return false;
     scene = std::move(new_scene);
     world = std::make_unique<MujocoWorld>(scene);

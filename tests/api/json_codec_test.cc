@@ -170,6 +170,28 @@ TEST(JsonCodec, ProfileWithOverrides) {
   EXPECT_FALSE(ParseProfile(Body(R"({"profile":"ideal","torque_scale":2})"), &p, &e));
 }
 
+// Table I's foot shape: nao_hardware stands on the curved sole, ideal on the box; either can be
+// overridden, and a shape that is not one of the two is refused with the field named.
+TEST(JsonCodec, ProfileFootShape) {
+  Profile p;
+  ApiError e;
+  ASSERT_TRUE(ParseProfile(Body(R"({"profile":"nao_hardware"})"), &p, &e));
+  EXPECT_EQ(p.foot_shape, FootShape::kCurved);
+  EXPECT_EQ(ToJson(p)["foot_shape"], "curved");
+  ASSERT_TRUE(ParseProfile(Body(R"({"profile":"ideal"})"), &p, &e));
+  EXPECT_EQ(p.foot_shape, FootShape::kRectangular);
+  EXPECT_EQ(ToJson(p)["foot_shape"], "rectangular");
+  ASSERT_TRUE(ParseProfile(Body(R"({"profile":"ideal","foot_shape":"curved"})"), &p, &e));
+  EXPECT_EQ(p.foot_shape, FootShape::kCurved);
+  ASSERT_TRUE(
+      ParseProfile(Body(R"({"profile":"nao_hardware","foot_shape":"rectangular"})"), &p, &e));
+  EXPECT_EQ(p.foot_shape, FootShape::kRectangular);
+  EXPECT_FALSE(ParseProfile(Body(R"({"profile":"ideal","foot_shape":"round"})"), &p, &e));
+  EXPECT_EQ(e.field, "foot_shape");
+  EXPECT_FALSE(ParseProfile(Body(R"({"profile":"ideal","foot_shape":true})"), &p, &e));
+  EXPECT_EQ(e.field, "foot_shape");
+}
+
 TEST(JsonCodec, TrialRequestRoundTrips) {
   TrialRequest defaults;
   TrialRequest r;

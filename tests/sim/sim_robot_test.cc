@@ -17,7 +17,7 @@ struct SimBackendState {
 
 testing::ContractBackend MakeBackend(const Profile& profile, const std::string& name) {
   std::string error;
-  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error, profile.foot_shape);
   EXPECT_TRUE(scene) << error;
   auto state = std::make_shared<SimBackendState>();
   state->world = std::make_unique<MujocoWorld>(scene);

@@ -205,14 +205,16 @@ class Client:
     def set_profile(self, profile, *, control_period_s=UNSET, command_latency_s=UNSET,
                     joint_velocities=UNSET, ground_truth_pose=UNSET, has_yaw=UNSET,
                     joint_angle_noise_rad=UNSET, imu_angle_noise_rad=UNSET,
-                    yaw_drift_rad_s=UNSET, fsr_noise_N=UNSET, torque_scale=UNSET, **extra):
+                    yaw_drift_rad_s=UNSET, fsr_noise_N=UNSET, torque_scale=UNSET,
+                    foot_shape=UNSET, **extra):
         """PUT /profile: base profile (ideal | nao_hardware) plus overrides -> Profile."""
         fields = dict(profile=profile, control_period_s=control_period_s,
                       command_latency_s=command_latency_s, joint_velocities=joint_velocities,
                       ground_truth_pose=ground_truth_pose, has_yaw=has_yaw,
                       joint_angle_noise_rad=joint_angle_noise_rad,
                       imu_angle_noise_rad=imu_angle_noise_rad, yaw_drift_rad_s=yaw_drift_rad_s,
-                      fsr_noise_N=fsr_noise_N, torque_scale=torque_scale)
+                      fsr_noise_N=fsr_noise_N, torque_scale=torque_scale,
+                      foot_shape=foot_shape)
         return self._call("set_profile", _body(s.Profile, "set_profile", fields, extra))
 
     # --- trials ----------------------------------------------------------------------------

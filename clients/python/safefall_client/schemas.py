@@ -16,6 +16,7 @@ SUPPORT_ACTIONS = ("none", "lift_left", "lift_right", "step_left", "step_right",
 SIM_ACTIONS = ("pause", "resume", "step", "set_speed")
 PROFILES = ("ideal", "nao_hardware")
 PUSH_KINDS = ("force", "actuator")
+FOOT_SHAPES = ("rectangular", "curved")
 PHASES = ("balancing", "falling", "acting", "fallen")
 TRIAL_SOURCES = ("api", "live", "cli", "sweep")
 EVENTS = ("push_started", "fall_detected", "action_started", "fallen", "trial_done", "reset",
@@ -319,6 +320,7 @@ class Profile(Record):
     yaw_drift_rad_s: Optional[float] = None
     fsr_noise_N: Optional[float] = None
     torque_scale: Optional[float] = None
+    foot_shape: Optional[str] = opt(enum=FOOT_SHAPES)
 
 
 @dataclasses.dataclass
