@@ -27,6 +27,8 @@ constexpr const char* kUsage =
     "  --pose NAME         stand (default), single_support_left or single_support_right\n"
     "  --seed N            sensor noise seed (default 1)\n"
     "  --fsr-noise N       FSR noise sigma [N] (default 0.1)\n"
+    "  --foot-shape S      curved (default: the real NAO's sole outline) or rectangular (the box\n"
+    "                      the controller assumes; models/nao/SOURCES.md)\n"
     "  --body-id TEXT      RobotConfig body id (default FAKE-NAO-0001)\n"
     "  --model-dir DIR     directory with scene.xml and nao.xml (default: models/nao)\n"
     "  --lockstep          wait for the client's reply to each cycle before stepping on (tests\n"
@@ -88,6 +90,17 @@ int RunFakeNaoCommand(int argc, char** argv) {
     } else if (cli::TakeValue(argc, argv, &i, "--fsr-noise", &value, &bad, kCommand)) {
       if (bad || !cli::ParseDouble(value, "--fsr-noise", 0, 10, &x, kCommand)) return 2;
       options.fsr_noise_N = x;
+    } else if (cli::TakeValue(argc, argv, &i, "--foot-shape", &value, &bad, kCommand)) {
+      if (bad) return 2;
+      if (value == kFootShapeNames[0]) {
+        options.foot_shape = FootShape::kRectangular;
+      } else if (value == kFootShapeNames[1]) {
+        options.foot_shape = FootShape::kCurved;
+      } else {
+        std::fprintf(stderr, "%s: --foot-shape must be curved or rectangular, got '%s'\n", kCommand,
+                     value.c_str());
+        return 2;
+      }
     } else if (cli::TakeValue(argc, argv, &i, "--body-id", &value, &bad, kCommand)) {
       if (bad) return 2;
       options.body_id = value;

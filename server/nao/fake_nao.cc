@@ -72,12 +72,13 @@ struct FakeNao::Impl {
   std::string pose;
 
   bool Load(std::string* error) {
-    scene = LoadSceneModel(options.model_dir, {}, error);
+    scene = LoadSceneModel(options.model_dir, {}, error, options.foot_shape);
     if (!scene) return false;
     world = std::make_unique<MujocoWorld>(scene);
     period_s = options.mode == FakeNaoOptions::Mode::kLola ? kLolaPeriod_s : kDcmPeriod_s;
     steps_per_cycle = std::max(1, static_cast<int>(std::lround(period_s / world->timestep_s())));
     profile = Profile::NaoHardware();
+    profile.foot_shape = options.foot_shape;
     profile.name = "fake_nao";
     profile.control_period_s = steps_per_cycle * world->timestep_s();
     profile.command_latency_s = 0.0;  // the link and the bridge add the real latency

@@ -20,6 +20,7 @@
 #include <memory>
 #include <string>
 
+#include "controller/profile.h"
 #include "server/common/build_paths.h"
 
 namespace safefall {
@@ -36,6 +37,8 @@ struct FakeNaoOptions {
   double fsr_noise_N = 0.1;
   double imu_angle_noise_rad = 0.002;
   double joint_angle_noise_rad = 0.0017;
+  // The real NAO's sole is the curved one (Table I); rectangular: the box the controller assumes.
+  FootShape foot_shape = FootShape::kCurved;
   std::string body_id = "FAKE-NAO-0001";
   // Lockstep (tests on a loaded machine): after each sensor message wait for the client's reply
   // (at most lockstep_timeout_s) before stepping on, so that a slow machine slows the emulated
