@@ -152,6 +152,9 @@ app.keys = new Keys({
 });
 
 // ---------------------------------------------------------------- model and connection
+// The scene depends on the profile too (its foot shape: the box or the curved sole).
+app.reloadModel = () => loadModel();
+
 async function loadModel() {
   const model = await httpJson('GET', '/api/v1/model');
   app.state.model = model;
@@ -365,5 +368,6 @@ window.safefall = {
   replayMarker: () => app.overlays.replayMarker.position.toArray(),
   pushArrowVisible: () => app.overlays.push_.visible && app.overlays.isVisible('push'),
   meshCount: () => { let n = 0; app.scene.robot.traverse((o) => { if (o.isMesh) n++; }); return n; },
+  hasMesh: (name) => { let found = false; app.scene.robot.traverse((o) => { if (o.isMesh && o.name === name) found = true; }); return found; },
   trialIds: () => app.trials.list.map((t) => t.id),
 };
