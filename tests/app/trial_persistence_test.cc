@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "api/api_test_util.h"
+#include "support/temp_dir.h"
 #include "support/test_paths.h"
 
 extern char** environ;
@@ -26,22 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "safefall-data-XXXXXX").string();
-    path_ = mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 // A `safefall serve` child process on an ephemeral port.
 class ServeProcess {
@@ -116,7 +101,7 @@ const char* kTrial =
     R"({"push":{"heading_deg":0,"force_N":40,"duration_s":0.2},"max_time_s":0.5,"seed":1})";
 
 TEST(TrialPersistence, TrialsSurviveARestart) {
-  TempDir data;
+  TempDir data("safefall-data");
   int id = 0;
   {
     ServeProcess serve({"--data", data.path(), "--objects", "none"});
@@ -141,7 +126,7 @@ TEST(TrialPersistence, TrialsSurviveARestart) {
 // Clients stream trials; the server is killed with SIGKILL while several are in flight. Every
 // trial whose POST had been answered with 200 is there after the restart.
 TEST(TrialPersistence, KillNineLosesNoConfirmedTrial) {
-  TempDir data;
+  TempDir data("safefall-data");
   std::set<int> confirmed;
   std::mutex mutex;
   {
@@ -181,7 +166,7 @@ TEST(TrialPersistence, KillNineLosesNoConfirmedTrial) {
 }
 
 TEST(TrialPersistence, CorruptDatabaseStopsTheServerWithAClearMessage) {
-  TempDir data;
+  TempDir data("safefall-data");
   {
     std::ofstream f(data.path() + "/trials.db", std::ios::binary);
     for (int i = 0; i < 512; ++i) f << "garbage ";
@@ -195,7 +180,7 @@ TEST(TrialPersistence, CorruptDatabaseStopsTheServerWithAClearMessage) {
 }
 
 TEST(TrialPersistence, LockedDatabaseOrBusyDirectoryStopsTheServerWithAClearMessage) {
-  TempDir data;
+  TempDir data("safefall-data");
   {
     ServeProcess first({"--data", data.path(), "--objects", "none"});
     ASSERT_NE(first.port(), 0) << first.Stderr();
@@ -215,7 +200,7 @@ TEST(TrialPersistence, LockedDatabaseOrBusyDirectoryStopsTheServerWithAClearMess
 }
 
 TEST(TrialPersistence, MemoryOptOutWritesNothing) {
-  TempDir data;
+  TempDir data("safefall-data");
   const std::string saved =
       std::getenv("SAFEFALL_DATA_DIR") ? std::getenv("SAFEFALL_DATA_DIR") : "";
   setenv("SAFEFALL_DATA_DIR", data.path().c_str(), 1);  // the default, were it not for :memory:

@@ -11,6 +11,7 @@
 
 #include "server/session/live_session.h"
 #include "server/sim/sim_backend.h"
+#include "tests/support/await_command.h"
 #include "tests/support/still_robot_backend.h"
 
 namespace safefall {
@@ -18,16 +19,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-CommandOutcome Await(const std::function<void(LiveSession::Done)>& send) {
-  auto promise = std::make_shared<std::promise<CommandOutcome>>();
-  auto future = promise->get_future();
-  send([promise](CommandOutcome o) { promise->set_value(std::move(o)); });
-  if (future.wait_for(30s) != std::future_status::ready) {
-    ADD_FAILURE() << "no reply within 30 s";
-    return {};
-  }
-  return future.get();
-}
+using testing::Await;
 
 TEST(LiveBackend, SimulatorCanDoEverything) {
   std::string error;

@@ -19,23 +19,14 @@
 #include "server/session/trial_runner.h"
 #include "server/session/trial_store.h"
 #include "server/sim/sim_backend.h"
+#include "tests/support/await_command.h"
 
 namespace safefall {
 namespace {
 
 using namespace std::chrono_literals;
 
-// Blocks until the command's reply arrives (test convenience only: the API never blocks).
-CommandOutcome Await(const std::function<void(LiveSession::Done)>& send) {
-  auto promise = std::make_shared<std::promise<CommandOutcome>>();
-  auto future = promise->get_future();
-  send([promise](CommandOutcome o) { promise->set_value(std::move(o)); });
-  if (future.wait_for(30s) != std::future_status::ready) {
-    ADD_FAILURE() << "no reply within 30 s";
-    return {};
-  }
-  return future.get();
-}
+using testing::Await;
 
 class LiveSessionTest : public ::testing::Test {
  protected:

@@ -12,27 +12,12 @@
 #include <fstream>
 
 #include "server/session/trial_store.h"
+#include "support/temp_dir.h"
 
 namespace safefall {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "safefall-db-XXXXXX").string();
-    path_ = mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 TrialDbOptions Options(const std::string& dir, std::size_t max_trials = 100,
                        std::size_t max_bytes = 1 << 20) {
@@ -45,7 +30,7 @@ TrialDbOptions Options(const std::string& dir, std::size_t max_trials = 100,
 }
 
 TEST(TrialDb, StoresListsAndReadsBack) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   std::string error;
   auto db = TrialDb::Open(Options(tmp.path() + "/sub/dir"), &error);  // creates the directories
   ASSERT_TRUE(db) << error;
@@ -66,7 +51,7 @@ TEST(TrialDb, StoresListsAndReadsBack) {
 }
 
 TEST(TrialDb, RetentionByCountAndSizeAndIdsAreNeverReused) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   std::string error;
   {
     auto db = TrialDb::Open(Options(tmp.path(), 5, 1 << 20), &error);
@@ -102,7 +87,7 @@ TEST(TrialDb, RetentionByCountAndSizeAndIdsAreNeverReused) {
 }
 
 TEST(TrialDb, StoreCommitsBeforeAddReturns) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   std::string error;
   auto db = TrialDb::Open(Options(tmp.path()), &error);
   ASSERT_TRUE(db) << error;
@@ -128,7 +113,7 @@ TEST(TrialDb, StoreCommitsBeforeAddReturns) {
 }
 
 TEST(TrialDb, OneServerPerDirectory) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   std::string error;
   auto first = TrialDb::Open(Options(tmp.path()), &error);
   ASSERT_TRUE(first) << error;
@@ -139,7 +124,7 @@ TEST(TrialDb, OneServerPerDirectory) {
 }
 
 TEST(TrialDb, CorruptFileIsAClearError) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   {
     std::ofstream f(tmp.path() + "/trials.db", std::ios::binary);
     for (int i = 0; i < 512; ++i) f << "this is not a database ";
@@ -152,7 +137,7 @@ TEST(TrialDb, CorruptFileIsAClearError) {
 }
 
 TEST(TrialDb, ForeignDatabaseIsAClearError) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open((tmp.path() + "/trials.db").c_str(), &raw), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(raw, "CREATE TABLE other (x)", nullptr, nullptr, nullptr), SQLITE_OK);
@@ -163,7 +148,7 @@ TEST(TrialDb, ForeignDatabaseIsAClearError) {
 }
 
 TEST(TrialDb, LockedDatabaseIsAClearError) {
-  TempDir tmp;
+  testing::TempDir tmp("safefall-db");
   std::string error;
   ASSERT_TRUE(TrialDb::Open(Options(tmp.path()), &error)) << error;  // creates it, in WAL mode
   sqlite3* raw = nullptr;
