@@ -105,6 +105,16 @@ else:  # pragma: no cover - Python 2.7 on a V5
     _text_type, _int_types = unicode, (int, long)  # noqa: F821
 
 
+def _mp_container_header(n, fix, code16, out):
+    """An array or map header: fix|n below 16 entries, else code16 (16-bit) or code16 + 1 (32-bit)."""
+    if n < 16:
+        out.append(fix | n)
+    elif n < 65536:
+        out.extend(struct.pack(">BH", code16, n))
+    else:
+        out.extend(struct.pack(">BI", code16 + 1, n))
+
+
 def mp_pack(obj, out=None):
     top = out is None
     if top:
@@ -148,23 +158,11 @@ def mp_pack(obj, out=None):
         out.extend(struct.pack(">BI", 0xc6, n))
         out.extend(obj)
     elif isinstance(obj, (list, tuple)):
-        n = len(obj)
-        if n < 16:
-            out.append(0x90 | n)
-        elif n < 65536:
-            out.extend(struct.pack(">BH", 0xdc, n))
-        else:
-            out.extend(struct.pack(">BI", 0xdd, n))
+        _mp_container_header(len(obj), 0x90, 0xdc, out)
         for item in obj:
             mp_pack(item, out)
     elif isinstance(obj, dict):
-        n = len(obj)
-        if n < 16:
-            out.append(0x80 | n)
-        elif n < 65536:
-            out.extend(struct.pack(">BH", 0xde, n))
-        else:
-            out.extend(struct.pack(">BI", 0xdf, n))
+        _mp_container_header(len(obj), 0x80, 0xde, out)
         for key in sorted(obj):
             mp_pack(key, out)
             mp_pack(obj[key], out)
