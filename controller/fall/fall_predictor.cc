@@ -79,6 +79,18 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
         edge = i;
       }
     }
+    // An edge carries the robot as a hinge only with the CoM over the segment (its projection
+    // along the edge between the ends): beyond an end, the far end's reaction would have to
+    // pull, so the robot turns about the near end, a corner.
+    if (config_.hinge_needs_com_over_edge && n >= 2) {
+      const Eigen::Vector2d a = polygon.vertex(edge), b = polygon.vertex((edge + 1) % n);
+      const double s = (c_xy - a).dot(b - a) / (b - a).squaredNorm();
+      if (s < 0.0 || s > 1.0) {
+        vertex = s < 0.0 ? edge : (edge + 1) % n;
+        pivot = polygon.vertex(vertex);
+        edge = -1;
+      }
+    }
   }
   out.valid = true;
   out.p_W_pivot = pivot;
@@ -177,7 +189,22 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
     t += dt;
     if (!hinge && config_.model_contact_change && vertex >= 0 && n >= 2) {
       for (int k = 0; k < 2; ++k) {
-        if ((R * adj_offset[k]).z() < -1e-6) {  // adjacent corner driven into the floor
+        const Eigen::Vector3d a = R * adj_offset[k];
+        if (a.z() < -1e-6) {  // adjacent corner driven into the floor
+          // The CoM beyond the pivot along that edge (outside the segment): the edge cannot
+          // carry (the corner's reaction would pull). The touch-down is an inelastic impulse
+          // j ẑ at that corner, I_P Δω = a × j ẑ, which stops its downward speed; the pivot
+          // stays the corner (a backward fall over the inner heel corner after a lift keeps
+          // turning about that corner, and the foot spins about it, instead of rolling over the
+          // heel edge: docs/controller.md).
+          if (config_.hinge_needs_com_over_edge && r.head<2>().dot(a.head<2>()) < 0.0) {
+            const Eigen::Vector3d u = a.cross(Eigen::Vector3d::UnitZ());
+            const Eigen::Vector3d Iinv_u = R * (I_P0_pinv * (R.transpose() * u));
+            const double down = w.dot(u);  // (ω × a)·ẑ = ω·(a × ẑ)
+            const double k_u = u.dot(Iinv_u);
+            if (down < 0.0 && k_u > 1e-12) w -= (down / k_u) * Iinv_u;
+            continue;
+          }
           hinge = true;
           out.contact_changed = true;
           e = EdgeAxis(adj_edge[k]);

@@ -32,12 +32,13 @@ namespace safefall {
 struct FallPredictorConfig {
   double gravity_m_s2 = 9.81;
   double ground_z_m = 0.0;
-  double step_s = 0.002;               // integration step
-  double horizon_s = 1.5;              // give up (no fall predicted) after this
-  double vertex_tolerance_m = 0.005;   // pivot this close to a vertex: corner
-  bool model_contact_change = true;    // corner → edge transition (false: fixed contact)
-  bool use_body_inertia = true;        // I_P = I_G + point mass term (false: point mass only)
-  double relanding_angle_rad = 0.002;  // hinge rotated back this far: the sole re-lands
+  double step_s = 0.002;                  // integration step
+  double horizon_s = 1.5;                 // give up (no fall predicted) after this
+  double vertex_tolerance_m = 0.005;      // pivot this close to a vertex: corner
+  bool model_contact_change = true;       // corner → edge transition (false: fixed contact)
+  bool hinge_needs_com_over_edge = true;  // an edge is a hinge only with the CoM over it
+  bool use_body_inertia = true;           // I_P = I_G + point mass term (false: point mass only)
+  double relanding_angle_rad = 0.002;     // hinge rotated back this far: the sole re-lands
 };
 
 struct FallPrediction {

@@ -58,7 +58,10 @@ struct SupportPlannerConfig {
   double max_step_m = 0.20;          // stance-to-swing ankle distance limit (workspace)
   int zone_radii = 4;                // fine grid over the zone
   int zone_directions = 16;
-  std::vector<double> foot_yaws_deg = {-45.0, -22.5, 0.0, 22.5, 45.0};  // relative to stance
+  // Swing foot yaws relative to the stance foot. Within ±22.5°: a larger turn of the shared
+  // HipYawPitch spins the stance foot, which carries the robot on an edge or a corner
+  // (docs/controller.md, SupportPlanner).
+  std::vector<double> foot_yaws_deg = {-22.5, -11.25, 0.0, 11.25, 22.5};
   // Coarse-to-fine search: a coarse pass (every coarse_stride-th direction, radii 2 and 4, yaw 0)
   // then the fine grid around the best refine_count coarse cells (±1 direction, every radius/yaw).
   int coarse_stride = 2;

@@ -69,6 +69,44 @@ TEST(FallPredictor, ContactChangeFromCornerToEdgeStopsTheBackwardSwing) {
   EXPECT_NEAR(c.heading_deg, 90.0, 15.0);  // hinge about the right edge: its outward normal
 }
 
+// A backward fall over the inner heel corner after a lift (the stance sole at y ≥ 0, the CoM
+// 1.5 cm to its right, moving back and a little left): the heel corner next to it is driven into
+// the floor, but
+// the CoM lies beyond the heel edge's end, so that edge cannot carry (its far corner would have
+// to pull): the robot keeps turning about the corner and falls back-right. Rolling over the heel
+// edge as a hinge instead gave a fall straight back (the benchmark's lifts in backward falls:
+// predicted 155-175°, measured 125-150°).
+TEST(FallPredictor, AnEdgeIsAHingeOnlyWithTheComOverIt) {
+  const FallPredictorInput in = State({-0.02, -0.015, 0.27}, {-0.3, 0.05, 0});
+  FallPredictorConfig old_rule;
+  old_rule.hinge_needs_com_over_edge = false;
+  const FallPrediction h = FallPredictor(old_rule).Predict(Foot(), in);
+  const FallPrediction c = FallPredictor().Predict(Foot(), in);
+  ASSERT_TRUE(c.valid);
+  ASSERT_TRUE(c.falls);
+  EXPECT_TRUE(c.pivot_is_vertex);
+  EXPECT_TRUE(h.contact_changed);
+  EXPECT_FALSE(c.contact_changed);
+  EXPECT_LT(HeadingDistanceDeg(h.heading_deg, 180.0), 5.0) << "the heel edge as a hinge";
+  EXPECT_GT(c.heading_deg, 100.0);
+  EXPECT_LT(c.heading_deg, 170.0) << "about the corner: back and to the right";
+}
+
+// An edge whose segment the CoM does not lie over is not taken as the hinge at the start either:
+// the pivot is its nearer end.
+TEST(FallPredictor, APivotEdgeBeyondTheComIsItsNearCorner) {
+  // The capture point behind the heel edge, the CoM beyond the edge's right end.
+  const FallPredictorInput in = State({-0.02, -0.005, 0.27}, {-0.3, 0.1, 0});
+  FallPredictorConfig old_rule;
+  old_rule.hinge_needs_com_over_edge = false;
+  EXPECT_FALSE(FallPredictor(old_rule).Predict(Foot(), in).pivot_is_vertex);
+  const FallPrediction c = FallPredictor().Predict(Foot(), in);
+  ASSERT_TRUE(c.valid);
+  EXPECT_TRUE(c.pivot_is_vertex);
+  EXPECT_NEAR(c.p_W_pivot.x(), -0.05, 1e-9);
+  EXPECT_NEAR(c.p_W_pivot.y(), 0.0, 1e-9);
+}
+
 // A tip over the corner of a square, exactly along its diagonal, must fall along the diagonal
 // (heading −45°: toward +x +y, API headings clockwise) — with body inertia and as a point mass,
 // with and without the corner → edge change (both adjacent corners land together). A point mass
