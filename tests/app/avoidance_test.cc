@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "controller/heading.h"
@@ -49,26 +50,33 @@ TEST(Avoidance, ClearanceOfTheFallenBody) {
   EXPECT_NEAR(MeasuredClearance_m(spec, {0, 0}, 180.0, objects), 0.4 - 0.15, 1e-9);
 }
 
-// Quick benchmark (10 cases, real physics, seed 1): objects placed in every uncontrolled fall's
-// path; auto avoids them in at least the stated floor of the avoidable cases and never hits an
-// object where no control would have missed it. Measured on these 10 cases: 9 falls, 5
-// avoidable, auto avoids 3 (0.6), no control 0. The floor (0.4) is below the 95 % aim,
-// which is not met yet (docs/controller.md, "Avoidance benchmark").
+// Quick benchmark (30 cases, real physics, seed 1, ≈ 10 s): objects placed in every uncontrolled
+// fall's path; auto avoids them in at least the stated floor of the avoidable cases, never hits an
+// object where no control would have missed it, and its lift predictions hold. Measured on these
+// 30 cases: 24 falls, 13 avoidable, auto avoids 8 (0.615), no control 0; lift |pred − meas|
+// median 9.5° over 27 lift trials. Before the edge-hinge rule (FallPredictor: an edge carries the
+// robot as a hinge only with the CoM over it) auto avoided 7 (0.538) and the lift median was
+// 13.3°: both floors below fail without it. The 95 % aim is not met yet
+// (docs/controller.md, "Avoidance benchmark").
 TEST(Avoidance, QuickRunMeetsItsFloor) {
   AvoidanceSpec spec;
-  spec.cases = 10;
+  spec.cases = 30;
   std::vector<AvoidanceCaseResult> results;
   RunAvoidance(PlanAvoidance(spec), spec, DefaultModelDir(), 2,
                [&](const AvoidanceCaseResult& c) { results.push_back(c); });
   const AvoidanceSummary s = SummarizeAvoidance(results);
   EXPECT_EQ(s.failed, 0);
-  EXPECT_GE(s.falls, 7);
-  EXPECT_GE(s.avoidable, 3);
+  EXPECT_GE(s.falls, 20);
+  EXPECT_GE(s.avoidable, 10);
   EXPECT_EQ(s.auto_worse_than_none, 0);
-  EXPECT_GE(s.AutoRate(), 0.4);
+  EXPECT_GE(s.AutoRate(), 0.6);
   EXPECT_GT(s.auto_mean_clearance_m, s.none_mean_clearance_m);
   // Objects were really placed on the uncontrolled path: no control hits in most cases.
   EXPECT_LE(s.none_avoided_all, s.falls / 2);
+  std::vector<double> lift = s.lift_errors_deg;
+  ASSERT_GE(lift.size(), 15u);
+  std::nth_element(lift.begin(), lift.begin() + lift.size() / 2, lift.end());
+  EXPECT_LE(lift[lift.size() / 2], 11.0) << "median lift |predicted - measured| [deg]";
 }
 
 }  // namespace
