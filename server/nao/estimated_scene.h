@@ -25,7 +25,14 @@ void PoseSceneByEstimate(const SceneModel& scene, const RobotState& state, mjDat
 // there is none).
 double LowestNonFootHeight_m(const SceneModel& scene, const mjData* fk);
 
-inline bool NonFootBodyOnFloor(const SceneModel& scene, const mjData* fk, double tolerance_m) {
+// How far above the floor an estimated non-foot geom counts as on it: at the simulator's true
+// first non-foot contact of the lift-right falls (force push seeds 0-7, actuator push seeds 0-3,
+// 12 ms, nao_hardware noise) the estimate of the cycle before put the lowest one 0.5-1.8 cm up
+// (with 0 the live trial ended up to 112 ms after the truth, its heading 7.4° off).
+inline constexpr double kFloorContactTolerance_m = 0.02;
+
+inline bool NonFootBodyOnFloor(const SceneModel& scene, const mjData* fk,
+                               double tolerance_m = kFloorContactTolerance_m) {
   return LowestNonFootHeight_m(scene, fk) <= tolerance_m;
 }
 

@@ -181,7 +181,7 @@ struct NaoBackend::Impl {
     if (trial.active()) {  // after the command went out: not in the frame-to-command time
       const std::vector<BodyPose> bodies = BodyPoses();  // poses fk too
       trial.Tick(t, controller->state(), controller->status(), bodies,
-                 NonFootBodyOnFloor(*scene, fk, kBodyOnFloor_m));
+                 NonFootBodyOnFloor(*scene, fk));
       if (!trial.active()) TakeTrial();
     }
   }

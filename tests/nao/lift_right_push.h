@@ -4,10 +4,11 @@
 // compare with. Two pushes:
 //   * LiftRightRequest: a forward force 20 % above the smallest toppling one, released at the
 //     fall detection. Its fall is sensitive to the trigger's timing (the simulator's own trial
-//     gives 15-38° over noise seeds): a test of the estimate against the robot's own truth.
+//     gives 22-43° over noise seeds 0-11 on the curved sole): a test of the estimate against the
+//     robot's own truth.
 //   * PaperLiftRightRequest: the paper's push, a linear actuator (a rod at 0.1 m/s, 0.2 m stroke,
-//     retracted at the trigger; trigger_lean_deg 10, docs/reproduction.md): ≈ 92-99° whatever the
-//     noise seed and a release late by up to 2 cycles, the test of the outcome.
+//     retracted at the trigger; trigger_lean_deg 10, docs/reproduction.md): 84.6-88.6° over noise
+//     seeds 0-11 (curved sole), the test of the outcome.
 #pragma once
 
 #include "server/backend/backend_types.h"

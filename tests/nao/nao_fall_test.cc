@@ -122,7 +122,7 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
     }
     if (pushed) {
       PoseSceneByEstimate(*scene, controller->state(), fk.get());
-      trial.Tick(t, controller->state(), status, {}, NonFootBodyOnFloor(*scene, fk.get(), 0.0));
+      trial.Tick(t, controller->state(), status, {}, NonFootBodyOnFloor(*scene, fk.get()));
       if (!trial.active()) break;
     }
     if (t > 10.0) {
