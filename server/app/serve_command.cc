@@ -64,7 +64,7 @@ constexpr const char* kServeUsage =
     "                      (default: none; place them in the viewer or with PUT /api/v1/objects)\n"
     "  --demo-scene        the paper's Fig. 1 scene: one cylinder 'vase' 0.35 m in front of the\n"
     "                      robot (same as --objects with that object)\n"
-    "  --paused            start with the simulation paused\n"
+    "  --paused            start with the simulation paused (not with --robot)\n"
     "  --max-connections N connections held at once, HTTP and WebSocket (default 256; 503 "
     "beyond)\n"
     "  --max-connections-per-client N\n"
@@ -227,6 +227,9 @@ int RunServeCommand(int argc, char** argv) {
   }
   if (backend != "nao" && backend_options.robot_control_port != 0) {
     return UsageError("--robot-control needs --robot HOST:PORT (or --backend nao)");
+  }
+  if (backend == "nao" && paused) {  // was accepted and ignored
+    return UsageError("--paused: a robot cannot be paused (it is paced by its own frames)");
   }
   if (backend == "nao" && !profile_given) profile_name = "nao_hardware";
   Profile profile;

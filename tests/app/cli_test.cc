@@ -147,6 +147,14 @@ TEST(Cli, ServeNamesTheBackendsItHas) {
   EXPECT_NE(r.out.find("warp_drive"), std::string::npos) << r.out;
 }
 
+// A robot is paced by its own frames: --paused with --robot is a usage error (it was accepted and
+// ignored), before any connection is tried.
+TEST(Cli, ServeRefusesPausedWithARobot) {
+  const ExecResult r = Exec("serve --robot 127.0.0.1:9 --paused --port 0 --data :memory:");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--paused: a robot cannot be paused"), std::string::npos) << r.out;
+}
+
 TEST(Cli, SweepRejectsBadFlags) {
   EXPECT_EQ(Exec("sweep --strategies fly").status, 2);
   EXPECT_EQ(Exec("sweep --shard 3/2").status, 2);
