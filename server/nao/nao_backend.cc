@@ -25,7 +25,6 @@ namespace {
 
 constexpr double kFakeControlTimeout_s = 0.5;  // a fake NAO answers within a few of its cycles
 constexpr double kFallenLean_rad = 0.5;        // tilted this far: fallen (the bridge's limp tilt)
-constexpr double kBodyOnFloor_m = 0.0;         // an estimated non-foot geom this low: on the floor
 
 ApiError Conflict(const std::string& message, const std::string& field = {}) {
   return ApiError{"conflict", message, field};
@@ -79,7 +78,7 @@ struct NaoBackend::Impl {
   FallPhase phase() const { return controller->status().phase; }
 
   bool SetScene(const std::vector<ObjectSpec>& objects, std::string* error) {
-    auto s = LoadSceneModel(options.model_dir, objects, error);
+    auto s = LoadSceneModel(options.model_dir, objects, error, profile.foot_shape);
     if (!s) return false;
     if (fk) mj_deleteData(fk);
     scene = std::move(s);
@@ -179,7 +178,8 @@ struct NaoBackend::Impl {
     if (!loop->Control()) return;  // link lost (emitted once by the loop)
     const double t = Now();
     if (trial.active()) {  // after the command went out: not in the frame-to-command time
-      const std::vector<BodyPose> bodies = BodyPoses();  // poses fk too
+      const std::vector<BodyPose> bodies = BodyPoses();
+      PoseSceneByEstimate(*scene, controller->state(), fk);
       trial.Tick(t, controller->state(), controller->status(), bodies,
                  NonFootBodyOnFloor(*scene, fk));
       if (!trial.active()) TakeTrial();
@@ -239,6 +239,7 @@ std::unique_ptr<NaoBackend> NaoBackend::Create(const NaoBackendOptions& options,
     *error = "cannot load the controller's model from " + options.model_dir + ": " + message;
     return nullptr;
   }
+  s.profile = options.profile;  // before the scene: its foot shape is the profile's
   if (!s.SetScene(options.objects, &message)) {
     *error = "cannot load the scene from " + options.model_dir + ": " + message;
     return nullptr;
@@ -246,7 +247,6 @@ std::unique_ptr<NaoBackend> NaoBackend::Create(const NaoBackendOptions& options,
   s.config = options.controller;
   s.config.enabled = false;  // disarmed until the user arms it
   s.controller->SetConfig(s.config);
-  s.profile = options.profile;
   if (options.fake_control_port != 0) {
     s.fake = std::make_unique<FakeNaoControl>(options.fake_control_host, options.fake_control_port);
     nlohmann::json reply;
@@ -447,8 +447,19 @@ bool NaoBackend::SetProfile(const Profile& profile, ApiError* error) {
     return false;
   }
   const double period_s = impl_->profile.control_period_s;
+  const FootShape old_shape = impl_->profile.foot_shape;
+  const Profile old_profile = impl_->profile;
   impl_->profile = profile;
   impl_->profile.control_period_s = period_s;  // the robot's cycle, not a setting
+  if (profile.foot_shape != old_shape) {  // the scene drawn (and planned on) follows the profile
+    std::string message;
+    if (!impl_->SetScene(impl_->scene->objects, &message)) {
+      impl_->profile = old_profile;
+      *error = ApiError{"bad_request", "profile: the scene could not be rebuilt: " + message,
+                        "foot_shape"};
+      return false;
+    }
+  }
   return true;
 }
 

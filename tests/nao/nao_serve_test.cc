@@ -218,6 +218,29 @@ TEST(NaoServe, HealthNamesTheRobotAndTheControllerStartsDisarmed) {
   EXPECT_NE(pause.body.find("can_pause"), std::string::npos) << pause.body;
 }
 
+// The scene drawn (and planned on) stands on the profile's sole: nao_hardware's curved sole, the
+// box after a profile change to foot_shape rectangular.
+TEST(NaoServe, TheSceneFollowsTheProfilesFootShape) {
+  ServeRig s;
+  ASSERT_TRUE(s.ok());
+  auto alpha_of = [&](const std::string& geom) {
+    const json model = Get(s.port, "/api/v1/model").Json();
+    for (const json& g : model["geoms"]) {
+      if (g.value("name", "") == geom) return g["rgba"][3].get<double>();
+    }
+    ADD_FAILURE() << "no geom " << geom;
+    return -1.0;
+  };
+  EXPECT_EQ(Get(s.port, "/api/v1/profile").Json()["foot_shape"], "curved");
+  EXPECT_EQ(alpha_of("l_sole"), 0.0);
+  EXPECT_EQ(alpha_of("l_sole_curved_fl"), 1.0);
+  const HttpResult put =
+      Put(s.port, "/api/v1/profile", R"({"profile":"nao_hardware","foot_shape":"rectangular"})");
+  ASSERT_EQ(put.status, 200) << put.body;
+  EXPECT_EQ(alpha_of("l_sole"), 1.0);
+  EXPECT_EQ(alpha_of("l_sole_curved_fl"), 0.0);
+}
+
 TEST(NaoServe, PushWithoutTheFakeNaoControlChannelIsRefused) {
   ServeRig s(/*with_control=*/false);
   ASSERT_TRUE(s.ok());

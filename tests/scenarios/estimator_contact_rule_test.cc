@@ -1,8 +1,9 @@
 // The nao_hardware estimator's contact feature from the FSRs (the paper's edge/vertex rule, §IV-B)
 // against the true contacts of the simulation, on the real model at 30 Hz with the profile's
-// sensor noise: pushes from eight headings topple the standing robot over an edge or a corner of a
-// sole. Truth: the anchor sole's MuJoCo contacts carrying > 1 N, each at its nearest sole corner
-// (one corner = vertex, two adjacent = edge, four = flat). Compared on every tick from the push
+// sensor noise and its curved sole: pushes from eight headings topple the standing robot over an
+// edge or a corner of a sole. Truth: the anchor foot's MuJoCo contacts carrying > 1 N, each at the
+// nearest corner of the box the estimator assumes (one corner = vertex, two adjacent = edge, four
+// = flat). Compared on every tick from the push
 // until 40° of lean where the truth is one of those.
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <set>
 
 #include "controller/estimation/imu_fsr_estimator.h"
+#include "controller/heading.h"
 #include "server/common/build_paths.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/sim_robot.h"
@@ -25,7 +27,7 @@ int TrueContactFeature(const mjModel* m, const mjData* d, int sole_geom,
   std::set<int> corners;
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
-    if (con.geom1 != sole_geom && con.geom2 != sole_geom) continue;
+    if (m->geom_bodyid[con.geom1] != body && m->geom_bodyid[con.geom2] != body) continue;
     mjtNum wrench[6];
     mj_contactForce(m, d, c, wrench);
     if (wrench[0] <= 1.0) continue;
@@ -61,12 +63,12 @@ struct Agreement {
 Agreement RunFall(double push_heading_deg, std::uint64_t seed, bool contact_from_fsr) {
   Agreement out;
   std::string error;
-  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
+  const Profile hw = Profile::NaoHardware();  // on its curved sole
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error, hw.foot_shape);
   EXPECT_TRUE(scene) << error;
   if (!scene) return out;
   MujocoWorld world(scene);
   world.ResetToKeyframe(scene->KeyframeOf("stand"));
-  const Profile hw = Profile::NaoHardware();
   SimRobot robot(world, hw, seed);
   auto load = RobotModel::Load(std::string(DefaultModelDir()) + "/nao.xml");
   EXPECT_TRUE(load) << load.error;
@@ -86,12 +88,11 @@ Agreement RunFall(double push_heading_deg, std::uint64_t seed, bool contact_from
   (void)robot.ReadSensors(s);  // the simulated robot is always read
   estimator.Reset(s, nullptr, est);
   const int steps = static_cast<int>(std::lround(hw.control_period_s / world.timestep_s()));
-  const double heading_rad = push_heading_deg * M_PI / 180.0;
   const double force_N = 14.0;
-  world.StartPush(
-      scene->torso_body,
-      Eigen::Vector3d(force_N * std::cos(heading_rad), force_N * std::sin(heading_rad), 0.0),
-      Eigen::Vector3d(d->xipos + 3 * scene->torso_body), 1.0);
+  const Eigen::Vector2d direction = DirectionFromHeadingDeg(push_heading_deg);  // API heading
+  world.StartPush(scene->torso_body,
+                  Eigen::Vector3d(force_N * direction.x(), force_N * direction.y(), 0.0),
+                  Eigen::Vector3d(d->xipos + 3 * scene->torso_body), 1.0);
   for (int k = 0; k < 90 && est.lean_rad < 40.0 * M_PI / 180.0; ++k) {
     (void)robot.ReadSensors(s);  // the simulated robot is always read
     estimator.Update(s, nullptr, est);

@@ -2,8 +2,10 @@
 // only) through the paper's lift-right fall in the simulator, at the fake NAO's 12 ms cycle with
 // the robot's noise: the robot turns ≈ 55-70° while it falls (its stance foot pivots ≈ 47-59° on
 // a sole corner), yet the estimated CoM displacement — in the frame the estimator tracks from the
-// gyro and the flat loaded foot (gyro_yaw.h) — points where the true one does, within 3°, for
-// several noise seeds. A yaw-free estimate pointed 40° off (61.6° against 19.9°).
+// gyro and the flat loaded foot (gyro_yaw.h) — points where the true one does, within 5°, for
+// several noise seeds, on the robot's curved sole (measured 1.3–3.6°; 0.6–1.7° on the box sole
+// the estimator assumes: a corner pivot on the rounded toe is not where it puts it). A yaw-free
+// estimate pointed 40° off (61.6° against 19.9°).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,7 +30,7 @@ struct Headings {
 Headings LiftRightFall(std::uint64_t seed) {
   const TrialRequest request = testing::LiftRightRequest();  // 12 ms, no yaw sensor, noise
   std::string error;
-  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error);
+  auto scene = LoadSceneModel(DefaultModelDir(), {}, &error, request.profile.foot_shape);
   EXPECT_TRUE(scene) << error;
   if (!scene) return {};
   MujocoWorld world(scene);
@@ -90,7 +92,7 @@ TEST(EstimatorYaw, TheLiftRightFallIsEstimatedInTheInitialFeetFrame) {
     std::printf("seed %d: true fall %.1f deg, estimated %.1f deg, torso yaw at the end %.1f deg\n",
                 static_cast<int>(seed), h.truth_deg, h.estimate_deg, h.true_yaw_deg);
     EXPECT_GT(std::abs(h.true_yaw_deg), 40.0) << "the fall no longer pivots: a weaker test";
-    EXPECT_LE(HeadingDistanceDeg(h.estimate_deg, h.truth_deg), 3.0) << "seed " << seed;
+    EXPECT_LE(HeadingDistanceDeg(h.estimate_deg, h.truth_deg), 5.0) << "seed " << seed;
   }
 }
 

@@ -118,7 +118,7 @@ TEST(PaperActuator, SingleSupportShapingFallsWherePredicted) {
 }
 
 // (4) Single support on the left foot, pushed from the left: falls right (90° ± 20°) without
-// shaping; shaping toward 0° bends it toward forward by ≥ 5° (measured 18° in ideal, 8° on
+// shaping; shaping toward 0° bends it toward forward by ≥ 5° (measured 17° in ideal, 14° on
 // nao_hardware: about the stance foot's edge shaping turns the fall by a few degrees; the aim of
 // 20° from 0° is not met, see docs/reproduction.md).
 TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
@@ -136,8 +136,8 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
 }
 
 // (5) Single support, stepping with the right foot toward +45° and +135° (ideal profile): the
-// two targets give falls on the right, ordered like the targets (measured 28° and 108°; the
-// aim of 15° is not met yet, see docs/reproduction.md).
+// two targets give falls on the right, ordered like the targets (measured 34° and 145°, each
+// within the aim of 15°: docs/reproduction.md).
 TEST(PaperActuator, SteppingOrdersTheFallLikeTheTarget) {
   TrialRequest fwd = SingleSupport("ideal", SupportAction::kStepRight);
   fwd.controller.target_heading_deg = 45.0;
@@ -154,7 +154,8 @@ TEST(PaperActuator, SteppingOrdersTheFallLikeTheTarget) {
 // (5) The same steps on nao_hardware: the robot tips over the left sole's outer edge, where the
 // FSRs (inside the edge) read almost nothing, so the estimate called the stance foot unloaded and
 // the planner refused the step (fell at 101° for both targets). A sole on the floor carries the
-// robot too: the step is taken and the falls are ordered like the targets (measured 77°, 133°).
+// robot too: the step is taken and the falls are ordered like the targets (measured 64°, 122° on
+// the curved sole).
 TEST(PaperActuator, SteppingOnHardwareProfileTakesTheStep) {
   TrialRequest fwd = SingleSupport("nao_hardware", SupportAction::kStepRight);
   fwd.controller.target_heading_deg = 45.0;

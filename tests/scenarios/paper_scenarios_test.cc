@@ -159,9 +159,9 @@ namespace safefall {
 namespace {
 
 // 30 Hz (nao_hardware: latency, noise, no ground-truth pose → IMU + anchor-foot estimate): the
-// controller still triggers, predicts forward within 15° and executes the lift; the bend is
-// much smaller than at 1 kHz (measured 1.4° vs 48°, docs/controller.md), so only "not the
-// other way" (≥ −2°) is asserted.
+// controller still triggers, predicts the default fall forward within 15° and executes the lift;
+// the bend is much smaller than at 1 kHz (measured 18° on the curved sole, 5.5° on the box, vs
+// 48°, docs/controller.md), so only "not the other way" (≥ −2°) is asserted.
 TEST(Scenario, ThirtyHertzHardwareProfileStillTriggersAndLifts) {
   TrialRequest req = Forward(SupportAction::kLiftRight);
   req.profile = Profile::NaoHardware();

@@ -68,7 +68,7 @@ TEST(CurvedSole, TheRobotStandsOnItAndTheFsrsWeighIt) {
 }
 
 // The contact of the left sole carrying the most force, in the ankle frame, once a push toward
-// the front-left (heading 45°) has tipped the robot 10° onto that corner.
+// the front-left (API heading −45°) has tipped the robot 10° onto that corner.
 Eigen::Vector3d PivotOfADiagonalTopple_A(FootShape shape) {
   auto scene = Scene(shape);
   EXPECT_TRUE(scene);

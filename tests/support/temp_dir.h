@@ -4,7 +4,10 @@
 
 #include <stdlib.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 namespace safefall::testing {
@@ -12,9 +15,13 @@ namespace safefall::testing {
 class TempDir {
  public:
   // `prefix` names the directory (prefix-XXXXXX) so that a leftover one says which test made it.
+  // Throws (the test fails) if it cannot be made: never a path at the filesystem root.
   explicit TempDir(const std::string& prefix = "safefall-test") {
     std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
-    if (mkdtemp(pattern.data()) != nullptr) path_ = pattern;
+    if (mkdtemp(pattern.data()) == nullptr) {
+      throw std::runtime_error("cannot make " + pattern + ": " + std::strerror(errno));
+    }
+    path_ = pattern;
   }
   ~TempDir() {
     std::error_code ec;
@@ -22,7 +29,6 @@ class TempDir {
   }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
-  // Empty if the directory could not be made.
   const std::string& path() const { return path_; }
 
  private:

@@ -240,6 +240,8 @@ conn.on('event', (ev) => {
   if (ev.event === 'reset') {
     app.clearLive();
     app.objects.setHit([]);
+    // A profile change by any client (curl, a script) may change the sole drawn.
+    if (ev.cause === 'profile') app.reloadModel().catch((e) => app.ui.toast(`Could not reload the scene: ${e.message}`));
   } else if (ev.event === 'trial_done') {
     onTrialDone(ev);
   } else if (ev.event === 'sim_diverged') {

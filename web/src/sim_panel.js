@@ -29,7 +29,6 @@ export class SimPanel {
 
   async setProfile(name) {
     const r = await this.app_.ui.op('profile', { profile: name });
-    if (r) await this.app_.reloadModel();  // nao_hardware stands on the curved sole
     if (r) this.app_.ui.toast(`Profile ${r.profile ?? name} in force: the simulation restarted (robot back in ${this.app_.state.pose}, t = 0).`, 'info');
   }
 

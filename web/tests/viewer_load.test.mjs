@@ -89,7 +89,7 @@ test('in place mode a click on the floor places an object, dragging moves it (ob
   await context.close();
 });
 
-test('the robot profile chooses the sole drawn: the box (ideal) or the curved sole (nao_hardware)', { timeout: 120000 }, async () => {
+test('the robot profile chooses the sole drawn: the box (ideal) or the curved sole (nao_hardware), whoever changes it', { timeout: 120000 }, async () => {
   const { page, context, consoleErrors } = await openViewer(browser, server);
   const soles = () => page.evaluate(() => ({ box: window.safefall.hasMesh('l_sole'), curved: window.safefall.hasMesh('l_sole_curved_fl') }));
   assert.deepEqual(await soles(), { box: true, curved: false });
@@ -98,6 +98,11 @@ test('the robot profile chooses the sole drawn: the box (ideal) or the curved so
   assert.equal((await api(server, 'GET', '/api/v1/profile')).foot_shape, 'curved');
   await page.selectOption('#profile', 'ideal');
   await until(async () => { const s = await soles(); return s.box && !s.curved; }, { what: 'the box sole drawn again' });
+  // Another client (a script) changes the profile: the page follows too.
+  await api(server, 'PUT', '/api/v1/profile', { profile: 'nao_hardware' });
+  await until(async () => { const s = await soles(); return !s.box && s.curved; }, { what: 'the curved sole after PUT /profile' });
+  await api(server, 'PUT', '/api/v1/profile', { profile: 'ideal' });
+  await until(async () => { const s = await soles(); return s.box && !s.curved; }, { what: 'the box sole after PUT /profile' });
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
