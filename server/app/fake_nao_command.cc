@@ -37,6 +37,10 @@ constexpr const char* kUsage =
     "\n"
     "control channel: one JSON object per line, one JSON reply per line, e.g.\n"
     "  {\"op\":\"push\",\"heading_deg\":0,\"force_N\":40,\"duration_s\":0.1}\n"
+    "  {\"op\":\"push\",\"kind\":\"actuator\",\"heading_deg\":0,\"speed_mps\":0.1,"
+    "\"stroke_m\":0.2,\"duration_s\":3}\n"
+    "                      (the paper's linear actuator: a rod; {\"op\":\"push_end\"} retracts "
+    "it)\n"
     "  {\"op\":\"fault\",\"kind\":\"stall\",\"duration_s\":0.2}   (drop, late, freeze, cut, chest, "
     "hot)\n"
     "  {\"op\":\"reset\",\"pose\":\"stand\"}   {\"op\":\"state\"}\n";

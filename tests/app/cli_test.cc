@@ -155,6 +155,17 @@ TEST(Cli, ServeRefusesPausedWithARobot) {
   EXPECT_NE(r.out.find("--paused: a robot cannot be paused"), std::string::npos) << r.out;
 }
 
+TEST(Cli, FakeNaoRejectsABadFootShapeOrMode) {
+  ExecResult r = Exec("fake-nao --foot-shape round");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--foot-shape must be curved or rectangular, got 'round'"),
+            std::string::npos)
+      << r.out;
+  r = Exec("fake-nao --mode v7");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--mode must be lola or dcm"), std::string::npos) << r.out;
+}
+
 TEST(Cli, SweepRejectsBadFlags) {
   EXPECT_EQ(Exec("sweep --strategies fly").status, 2);
   EXPECT_EQ(Exec("sweep --shard 3/2").status, 2);
