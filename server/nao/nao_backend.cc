@@ -156,10 +156,15 @@ struct NaoBackend::Impl {
     return r;
   }
 
+  // The robot's bodies as the estimate poses them.
   std::vector<BodyPose> BodyPoses() const {
+    PoseSceneByEstimate(*scene, controller->state(), fk);
+    return BodiesOfPosedScene();
+  }
+  // The bodies of `fk` as the last PoseSceneByEstimate left it.
+  std::vector<BodyPose> BodiesOfPosedScene() const {
     std::vector<BodyPose> out;
     const mjModel* m = scene->model.get();
-    PoseSceneByEstimate(*scene, controller->state(), fk);
     for (int b = scene->robot_first_body; b < m->nbody; ++b) {
       if (b == scene->rod_body) continue;
       const char* name = mj_id2name(m, mjOBJ_BODY, b);
@@ -178,9 +183,8 @@ struct NaoBackend::Impl {
     if (!loop->Control()) return;  // link lost (emitted once by the loop)
     const double t = Now();
     if (trial.active()) {  // after the command went out: not in the frame-to-command time
-      const std::vector<BodyPose> bodies = BodyPoses();
-      PoseSceneByEstimate(*scene, controller->state(), fk);
-      trial.Tick(t, controller->state(), controller->status(), bodies,
+      PoseSceneByEstimate(*scene, controller->state(), fk);  // once: the bodies and the floor test
+      trial.Tick(t, controller->state(), controller->status(), BodiesOfPosedScene(),
                  NonFootBodyOnFloor(*scene, fk));
       if (!trial.active()) TakeTrial();
     }
@@ -447,11 +451,11 @@ bool NaoBackend::SetProfile(const Profile& profile, ApiError* error) {
     return false;
   }
   const double period_s = impl_->profile.control_period_s;
-  const FootShape old_shape = impl_->profile.foot_shape;
   const Profile old_profile = impl_->profile;
   impl_->profile = profile;
   impl_->profile.control_period_s = period_s;  // the robot's cycle, not a setting
-  if (profile.foot_shape != old_shape) {  // the scene drawn (and planned on) follows the profile
+  if (profile.foot_shape !=
+      old_profile.foot_shape) {  // the scene drawn (and planned on) follows the profile
     std::string message;
     if (!impl_->SetScene(impl_->scene->objects, &message)) {
       impl_->profile = old_profile;

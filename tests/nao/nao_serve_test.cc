@@ -24,6 +24,7 @@
 #include "controller/heading.h"
 #include "lift_right_push.h"
 #include "nao_processes.h"
+#include "server/api/json_codec.h"
 #include "server/sim/simulation.h"
 #include "tests/api/api_test_util.h"
 
@@ -80,21 +81,8 @@ struct ServeRig {
   }
 };
 
-// A push of lift_right_push.h as the live API takes it.
-json PushJson(const PushSpec& p) {
-  json j = {{"kind", p.kind},
-            {"heading_deg", p.heading_deg},
-            {"duration_s", p.duration_s},
-            {"release_on_trigger", p.release_on_trigger}};
-  if (p.IsActuator()) {
-    j["speed_mps"] = p.speed_mps;
-    j["stroke_m"] = p.stroke_m;
-  } else {
-    j["force_N"] = p.force_N;
-  }
-  return j;
-}
-json LiftRightPush() { return PushJson(LiftRightRequest().push); }
+// The force push of lift_right_push.h as the live API takes it (the API's own encoding).
+json LiftRightPush() { return ToJson(LiftRightRequest().push); }
 
 // The heading tests' server: a link lost after 40 cycles (0.48 s), frames stale after 200 ms.
 const std::vector<std::string> kHeadingRigArgs = {"--link-lost-cycles", "40", "--link-stale-ms",
@@ -132,7 +120,7 @@ void RunLive(const ServeRig& s, const TrialRequest& request, LiveRun* out) {
   std::this_thread::sleep_for(300ms);  // settle, as the simulator's trial does before its push
   ASSERT_TRUE(s.Health()["controller_enabled"].get<bool>())
       << "disarmed while settling: " << s.Robot().dump().substr(0, 2000);
-  const HttpResult push = Post(s.port, "/api/v1/push", PushJson(request.push).dump());
+  const HttpResult push = Post(s.port, "/api/v1/push", ToJson(request.push).dump());
   ASSERT_EQ(push.status, 200) << push.body;
   std::vector<std::string> events;
   auto done = ws.ReadUntil(
