@@ -28,7 +28,8 @@ constexpr const char* kUsage =
     "\n"
     "Avoidance benchmark. Each case: a steady push (released at the trigger) from a random\n"
     "heading, force and height; the fall without control decides where 1-3 objects go (the first\n"
-    "on that fall's path, 0.25-0.6 m away). Every fixed action (none, lift_left, lift_right,\n"
+    "on that fall's path, 0.25-0.6 m away; a layout the standing robot touches before its fall\n"
+    "is detected is drawn again). Every fixed action (none, lift_left, lift_right,\n"
     "step_left, step_right, each with and without inertia shaping) is tried with the objects: the\n"
     "case is avoidable if one of them hits nothing. Then auto runs. Reports the avoidable cases,\n"
     "auto's avoidance rate among them, the rate without control, mean clearance, prediction\n"
@@ -92,6 +93,7 @@ nlohmann::json CaseToJson(const AvoidanceCaseResult& c, int total) {
     runs.push_back({{"strategy", r.strategy},
                     {"fell", r.fell},
                     {"avoided", r.avoided},
+                    {"triggered", r.triggered},
                     {"fall_heading_deg", OptJson(r.fall_heading_deg)},
                     {"predicted_heading_deg", OptJson(r.predicted_heading_deg)},
                     {"action_used", r.action_used},
@@ -109,6 +111,9 @@ nlohmann::json CaseToJson(const AvoidanceCaseResult& c, int total) {
           {"push_height_m", OptJson(p.height_m)},
           {"probe_fell", c.probe_fell},
           {"probe_heading_deg", OptJson(c.probe_heading_deg)},
+          {"probe_triggered", c.probe_triggered},
+          {"layout_redraws", c.layout_redraws},
+          {"layout_valid", c.layout_valid},
           {"avoidable", c.avoidable},
           {"objects", std::move(objects)},
           {"runs", std::move(runs)}};
@@ -124,6 +129,9 @@ bool CaseFromJson(const nlohmann::json& j, AvoidanceCaseResult* c) {
     c->c.request.push.height_m = OptFrom(j.at("push_height_m"));
     c->probe_fell = j.at("probe_fell").get<bool>();
     c->probe_heading_deg = OptFrom(j.at("probe_heading_deg"));
+    c->probe_triggered = j.value("probe_triggered", true);  // files before layout redraws
+    c->layout_redraws = j.value("layout_redraws", 0);
+    c->layout_valid = j.value("layout_valid", true);
     c->avoidable = j.at("avoidable").get<bool>();
     for (const auto& o : j.at("objects")) {
       ObjectSpec s;
@@ -140,6 +148,7 @@ bool CaseFromJson(const nlohmann::json& j, AvoidanceCaseResult* c) {
       a.strategy = r.at("strategy").get<std::string>();
       a.fell = r.at("fell").get<bool>();
       a.avoided = r.at("avoided").get<bool>();
+      a.triggered = r.value("triggered", false);
       a.fall_heading_deg = OptFrom(r.at("fall_heading_deg"));
       a.predicted_heading_deg = OptFrom(r.at("predicted_heading_deg"));
       a.action_used = r.at("action_used").get<std::string>();
@@ -175,7 +184,10 @@ nlohmann::json SummaryJson(const AvoidanceSummary& s) {
   return {{"cases", s.cases},
           {"failed", s.failed},
           {"not_falls", s.not_falls},
+          {"no_layout", s.no_layout},
+          {"layout_redraws", s.layout_redraws},
           {"falls", s.falls},
+          {"never_triggered", s.never_triggered},
           {"avoidable", s.avoidable},
           {"auto_avoided", s.auto_avoided},
           {"auto_rate", s.AutoRate()},
@@ -196,6 +208,10 @@ nlohmann::json SummaryJson(const AvoidanceSummary& s) {
 void PrintSummary(const AvoidanceSummary& s) {
   std::printf("cases %d: %d falls (%d did not fall, %d failed), %d avoidable\n", s.cases, s.falls,
               s.not_falls, s.failed, s.avoidable);
+  std::printf(
+      "layouts drawn again (the standing robot touched an object): %d; cases left "
+      "without a layout: %d; falls the detector never saw: %d\n",
+      s.layout_redraws, s.no_layout, s.never_triggered);
   std::printf("avoidable cases: auto avoided %d (%.1f %%), no control %d (%.1f %%)\n",
               s.auto_avoided, 100 * s.AutoRate(), s.none_avoided, 100 * s.NoneRate());
   std::printf("all falls: auto avoided %d, no control %d; auto worse than no control: %d\n",

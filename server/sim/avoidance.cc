@@ -57,6 +57,7 @@ AvoidanceRun RunOne(Simulation& sim, const TrialRequest& base, const std::string
   run.fell = r.fell;
   run.objects_hit = r.objects_hit;
   run.avoided = r.objects_hit.empty();
+  run.triggered = r.trigger_time_s.has_value();
   run.fall_heading_deg = r.fall_heading_deg;
   run.predicted_heading_deg = r.predicted_heading_deg;
   run.action_used = r.support_action_used;
@@ -64,6 +65,32 @@ AvoidanceRun RunOne(Simulation& sim, const TrialRequest& base, const std::string
   const double h = r.fall_heading_deg.value_or(0.0);
   run.clearance_m = r.fall_heading_deg ? MeasuredClearance_m(spec, origin, h, req.objects) : 0.0;
   return run;
+}
+
+// 1–3 objects: the first on the uncontrolled fall's heading (± first_jitter_deg), the others
+// within ± max_spread_deg of it; none overlapping another (a person next to a person, not inside).
+std::vector<ObjectSpec> PlaceObjects(const AvoidanceSpec& spec, std::mt19937_64& rng,
+                                     const Eigen::Vector2d& origin, double probe_heading_deg) {
+  std::vector<ObjectSpec> objects;
+  const int n = static_cast<int>(std::floor(Uniform(rng, spec.min_objects, spec.max_objects + 1)));
+  for (int k = 0; k < std::clamp(n, spec.min_objects, spec.max_objects); ++k) {
+    const double spread = k == 0 ? spec.first_jitter_deg : spec.max_spread_deg;
+    const double h = probe_heading_deg + Uniform(rng, -spread, spread);
+    const double dist = Uniform(rng, spec.min_distance_m, spec.max_distance_m);
+    const Eigen::Vector2d p = origin + dist * DirectionFromHeadingDeg(h);
+    ObjectSpec o;
+    o.name = "obj" + std::to_string(k + 1);
+    o.x_m = p.x();
+    o.y_m = p.y();
+    o.radius_m = Uniform(rng, spec.min_radius_m, spec.max_radius_m);
+    o.height_m = spec.object_height_m;
+    bool overlaps = false;
+    for (const ObjectSpec& q : objects) {
+      overlaps |= std::hypot(q.x_m - o.x_m, q.y_m - o.y_m) < q.radius_m + o.radius_m + 0.02;
+    }
+    if (!overlaps) objects.push_back(o);
+  }
+  return objects;
 }
 
 }  // namespace
@@ -128,34 +155,38 @@ AvoidanceCaseResult RunAvoidanceCase(Simulation& sim, const AvoidanceSpec& spec,
   out.probe_fell = pr.fell && pr.fall_heading_deg.has_value();
   if (!out.probe_fell) return out;
   out.probe_heading_deg = pr.fall_heading_deg;
+  out.probe_triggered = pr.trigger_time_s.has_value();
   const Eigen::Vector2d origin = pr.com_track.empty()
                                      ? Eigen::Vector2d(Eigen::Vector2d::Zero())
                                      : Eigen::Vector2d(pr.com_track.front().p_W_com.head<2>());
+  // Objects the standing robot touches before its fall is detected are not in its fall path:
+  // the trial ends at that touch with no trigger, every action is the same, and the case
+  // measures nothing (seed 1: 10 of 85 falls in the first 100 cases; an arm reaches ≈ 0.2 m from
+  // the rest CoM). Such a layout is drawn again from the case's generator, up to
+  // kMaxLayoutDraws times; layouts that were valid at the first draw are unchanged.
+  constexpr int kMaxLayoutDraws = 8;
   std::mt19937_64 rng = CaseRng(spec, c.index, 2);
-  const int n = static_cast<int>(std::floor(Uniform(rng, spec.min_objects, spec.max_objects + 1)));
-  for (int k = 0; k < std::clamp(n, spec.min_objects, spec.max_objects); ++k) {
-    const double spread = k == 0 ? spec.first_jitter_deg : spec.max_spread_deg;
-    const double h = *out.probe_heading_deg + Uniform(rng, -spread, spread);
-    const double dist = Uniform(rng, spec.min_distance_m, spec.max_distance_m);
-    const Eigen::Vector2d p = origin + dist * DirectionFromHeadingDeg(h);
-    ObjectSpec o;
-    o.name = "obj" + std::to_string(k + 1);
-    o.x_m = p.x();
-    o.y_m = p.y();
-    o.radius_m = Uniform(rng, spec.min_radius_m, spec.max_radius_m);
-    o.height_m = spec.object_height_m;
-    // No object overlapping another (a person next to a person, not inside).
-    bool overlaps = false;
-    for (const ObjectSpec& q : out.objects) {
-      overlaps |= std::hypot(q.x_m - o.x_m, q.y_m - o.y_m) < q.radius_m + o.radius_m + 0.02;
-    }
-    if (!overlaps) out.objects.push_back(o);
-  }
   TrialRequest base = c.request;
-  base.objects = out.objects;
+  AvoidanceRun none;
+  for (int draw = 0; draw < kMaxLayoutDraws; ++draw) {
+    out.objects = PlaceObjects(spec, rng, origin, *out.probe_heading_deg);
+    base.objects = out.objects;
+    none = RunOne(sim, base, "none", "", spec, origin, &out.error);
+    if (!none.ok) {
+      out.ok = false;
+      return out;
+    }
+    // A fall the detector misses even without objects (a real gap) keeps its first layout.
+    out.layout_valid = !out.probe_triggered || none.triggered || none.objects_hit.empty();
+    if (out.layout_valid) break;
+    ++out.layout_redraws;
+  }
+  if (!out.layout_valid) return out;
+  out.runs.push_back(none);
+  out.avoidable = none.avoided;
   for (const auto& s : kFixedStrategies) {
-    if (!spec.try_actions && std::string(s[0]) != "none") continue;
-    if (!spec.try_actions && std::string(s[1]) != "") continue;
+    if (std::string(s[0]) == "none" && std::string(s[1]).empty()) continue;  // run above
+    if (!spec.try_actions) continue;
     out.runs.push_back(RunOne(sim, base, s[0], s[1], spec, origin, &out.error));
     if (!out.runs.back().ok) {
       out.ok = false;
@@ -215,7 +246,13 @@ AvoidanceSummary SummarizeAvoidance(const std::vector<AvoidanceCaseResult>& resu
       ++s.not_falls;
       continue;
     }
+    s.layout_redraws += c.layout_redraws;
+    if (!c.layout_valid) {
+      ++s.no_layout;
+      continue;
+    }
     ++s.falls;
+    s.never_triggered += !c.probe_triggered;
     const AvoidanceRun* a = c.Find("auto");
     const AvoidanceRun* none = c.Find("none");
     if (!a || !none) continue;

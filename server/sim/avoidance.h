@@ -8,6 +8,8 @@
 // at random headings within ±max_spread_deg of it. Then, with the objects, every fixed action
 // runs (none, lift_left, lift_right, step_left, step_right, each with and without inertia
 // shaping): the case is *avoidable* when one of them hits nothing. Finally `auto` runs.
+// A layout the standing robot touches before its fall is detected (the uncontrolled run with
+// the objects has no trigger and hit an object) is drawn again (layout_redraws).
 //
 // Reads: AvoidanceSpec. Writes: AvoidanceCaseResult per case, AvoidanceSummary.
 #pragma once
@@ -53,7 +55,8 @@ struct AvoidanceRun {
   std::string strategy;  // "none", "lift_left+is", "auto", …
   bool ok = false;
   bool fell = false;
-  bool avoided = false;  // hit no object
+  bool avoided = false;    // hit no object
+  bool triggered = false;  // the fall controller detected the fall
   std::optional<double> fall_heading_deg;
   std::optional<double> predicted_heading_deg;
   std::string action_used;
@@ -73,6 +76,11 @@ struct AvoidanceCaseResult {
   std::string error;
   bool probe_fell = false;
   std::optional<double> probe_heading_deg;
+  bool probe_triggered = false;  // the detector saw the probe's fall (no objects)
+  // Layouts drawn again because the standing robot touched an object before its fall was
+  // detected; layout_valid false: still so after the last draw (the case is not counted).
+  int layout_redraws = 0;
+  bool layout_valid = true;
   std::vector<ObjectSpec> objects;
   std::vector<AvoidanceRun> runs;  // fixed actions, then auto last
   bool avoidable = false;
@@ -103,7 +111,10 @@ struct AvoidanceSummary {
   int cases = 0;
   int failed = 0;     // trials that could not run
   int not_falls = 0;  // the probe did not fall: no case
+  int no_layout = 0;  // every layout drawn touched the standing robot: no case
+  int layout_redraws = 0;
   int falls = 0;
+  int never_triggered = 0;  // falls the detector did not see even without objects
   int avoidable = 0;
   int auto_avoided = 0;          // among avoidable
   int none_avoided = 0;          // among avoidable

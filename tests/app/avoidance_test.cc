@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <memory>
 #include <set>
 
 #include "controller/heading.h"
@@ -48,6 +49,31 @@ TEST(Avoidance, ClearanceOfTheFallenBody) {
   const std::vector<ObjectSpec> objects = {o};
   EXPECT_NEAR(MeasuredClearance_m(spec, {0, 0}, 0.0, objects), -0.15, 1e-9);  // straight onto it
   EXPECT_NEAR(MeasuredClearance_m(spec, {0, 0}, 180.0, objects), 0.4 - 0.15, 1e-9);
+}
+
+// Seed 1, case 1: the first layout puts an object where the standing robot's arm already
+// touches it (the trial ended at 1 ms with no trigger, every action alike). The layout is drawn
+// again until the uncontrolled fall with the objects is detected; the case is then a real one.
+TEST(Avoidance, ALayoutTheStandingRobotTouchesIsDrawnAgain) {
+  AvoidanceSpec spec;
+  spec.cases = 2;
+  spec.try_actions = false;
+  SimulationOptions options;
+  options.model_dir = DefaultModelDir();
+  std::string error;
+  std::unique_ptr<Simulation> sim = Simulation::Create(options, &error);
+  ASSERT_TRUE(sim) << error;
+  const AvoidanceCaseResult r = RunAvoidanceCase(*sim, spec, PlanAvoidance(spec)[1]);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.probe_fell);
+  EXPECT_TRUE(r.probe_triggered);
+  EXPECT_GE(r.layout_redraws, 1);
+  EXPECT_TRUE(r.layout_valid);
+  const AvoidanceRun* none = r.Find("none");
+  ASSERT_NE(none, nullptr);
+  EXPECT_TRUE(none->triggered);
+  EXPECT_FALSE(r.objects.empty());
+  EXPECT_EQ(SummarizeAvoidance({r}).falls, 1);
 }
 
 // Quick benchmark (30 cases, real physics, seed 1, ≈ 10 s): objects placed in every uncontrolled
