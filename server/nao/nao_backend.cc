@@ -216,7 +216,7 @@ struct NaoBackend::Impl {
     if (now - last_reconnect_s < options.reconnect_every_s) return;
     last_reconnect_s = now;
     std::string error;
-    if (!robot.Connect(&error)) return;
+    if (!robot.Connect(&error, options.reconnect_timeout_s)) return;
     std::fprintf(stderr, "safefall serve: link to the bridge back (%s:%u)\n",
                  options.link.host.c_str(), static_cast<unsigned>(options.link.port));
   }

@@ -7,7 +7,8 @@
 // (an eventfd polled with the link's socket). The controller starts **disarmed** (config
 // `enabled` false) whatever the options say: the user arms it (PUT /api/v1/controller) when
 // someone is ready to catch the robot. A lost link (ControlLoop: `link_lost`) disarms it again
-// and the backend tries to reconnect every reconnect_every_s.
+// and the backend tries to reconnect every reconnect_every_s, each try bounded by
+// reconnect_timeout_s (it runs on the loop thread).
 //
 // Operations (capabilities()): reset = a slow move to the pose with stiffness on, which also
 // rearms the bridge's latched safe state (refused while the robot is fallen, falling or already
@@ -46,7 +47,10 @@ struct NaoBackendOptions {
   double reset_speed_rad_s = 0.5;       // the reset's slow move: the largest joint's speed
   double min_reset_move_s = 1.0;
   double reconnect_every_s = 1.0;  // after the link is gone
-  double startup_wait_s = 10.0;    // Create retries an unreachable bridge this long
+  // Each retry's connect, hello and first frame: the loop (and the API's commands through it)
+  // waits this long at most per retry; a bridge on the LAN answers within milliseconds.
+  double reconnect_timeout_s = 0.2;
+  double startup_wait_s = 10.0;  // Create retries an unreachable bridge this long
 };
 
 class NaoBackend final : public LiveBackend {

@@ -17,15 +17,16 @@ NaoLink::~NaoLink() { Close(); }
 
 double NaoLink::Now() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
 
-bool NaoLink::Connect(std::string* error) {
+bool NaoLink::Connect(std::string* error, double timeout_s) {
   Close();
-  fd_ = net::ConnectTcp(options_.host, options_.port, options_.connect_timeout_s, error);
+  if (timeout_s < 0.0) timeout_s = options_.connect_timeout_s;
+  fd_ = net::ConnectTcp(options_.host, options_.port, timeout_s, error);
   if (fd_ < 0) return false;
   reader_.Clear();
   gate_.Reset();
   last_seq_ = 0;
   // The bridge speaks first.
-  const double deadline = Now() + options_.connect_timeout_s;
+  const double deadline = Now() + timeout_s;
   std::vector<std::uint8_t> payload;
   for (;;) {
     if (reader_.Next(&payload)) break;

@@ -56,8 +56,9 @@ class NaoLink {
   NaoLink(const NaoLink&) = delete;
   NaoLink& operator=(const NaoLink&) = delete;
 
-  // Connects and exchanges hellos (waits for the bridge's). False with *error on failure.
-  [[nodiscard]] bool Connect(std::string* error);
+  // Connects and exchanges hellos (waits for the bridge's), each within timeout_s (< 0: the
+  // options' connect_timeout_s). False with *error on failure.
+  [[nodiscard]] bool Connect(std::string* error, double timeout_s = -1.0);
   bool connected() const { return fd_ >= 0; }
   const link::Hello& hello() const { return hello_; }
 

@@ -2,16 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace safefall {
 
 NaoRobot::NaoRobot(NaoLinkOptions options) : link_(std::move(options)) {}
 
-bool NaoRobot::Connect(std::string* error) {
+bool NaoRobot::Connect(std::string* error, double timeout_s) {
   has_frame_ = false;
-  if (!link_.Connect(error)) return false;
-  if (!WaitForFrame(1.0)) {
-    *error = "connected, but no sensor frame from the bridge within 1 s";
+  if (!link_.Connect(error, timeout_s)) return false;
+  const double frame_timeout_s = timeout_s < 0.0 ? 1.0 : timeout_s;
+  if (!WaitForFrame(frame_timeout_s)) {
+    char what[96];
+    std::snprintf(what, sizeof what, "connected, but no sensor frame from the bridge within %g s",
+                  frame_timeout_s);
+    *error = what;
     link_.Close();
     return false;
   }

@@ -15,6 +15,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -456,6 +457,64 @@ TEST(NaoServe, AServerStartedBeforeItsBridgeWaitsForIt) {
   EXPECT_EQ(health["backend"], "nao") << health.dump();
   serve.Stop();
   bridge.reset();
+}
+
+// A listener that accepts connections and never speaks: a bridge host that is up but whose
+// bridge hangs (or a wrong program on the port). A connect succeeds and the hello never comes.
+struct SilentListener {
+  int fd = -1;
+  explicit SilentListener(std::uint16_t port) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    const int one = 1;
+    (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(port);
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 8) != 0) {
+      ::close(fd);
+      fd = -1;
+    }
+  }
+  ~SilentListener() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// After a link loss the server retries the bridge every second; an attempt that reaches a host
+// which never says hello must not hold the server's loop for the whole connect timeout (2 s):
+// the API keeps answering commands that go through the loop (arming, the e-stop) within a
+// fraction of a second while it retries.
+TEST(NaoServe, RetryingASilentBridgeDoesNotHoldTheLoop) {
+  ServeRig s;
+  ASSERT_TRUE(s.ok());
+  ASSERT_TRUE(s.WaitForSafety("active", 5.0));
+  const std::uint16_t link_port = s.rig.link_port;
+  s.rig.bridge->Kill();
+  json health = s.Health();
+  for (const auto t0 = Clock::now();
+       !health["robot"]["link"]["lost"].get<bool>() && SecondsSince(t0) < 3.0;
+       health = s.Health()) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(health["robot"]["link"]["lost"].get<bool>()) << health.dump();
+  std::unique_ptr<SilentListener> silent;
+  for (int i = 0; i < 100 && !(silent && silent->fd >= 0); ++i) {  // the port frees at once
+    silent = std::make_unique<SilentListener>(link_port);
+    if (silent->fd < 0) std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_GE(silent->fd, 0) << "cannot listen on the bridge's port " << link_port;
+  // Over 3 s (3 retries, each reaching the silent listener), the slowest of 12 commands.
+  double worst_s = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    const auto t0 = Clock::now();
+    const HttpResult r = Put(s.port, "/api/v1/controller", R"({"enabled": false})");
+    worst_s = std::max(worst_s, SecondsSince(t0));
+    EXPECT_LT(r.status, 500) << r.body;
+    std::this_thread::sleep_for(250ms);
+  }
+  std::printf("while retrying a silent bridge: slowest PUT /controller %.0f ms\n", worst_s * 1e3);
+  EXPECT_LT(worst_s, 1.0);  // was up to the 2 s connect timeout; loose for a loaded machine
 }
 
 }  // namespace
