@@ -285,7 +285,11 @@ TEST(NaoLinkFaults, BridgeKilledIsSeenAsLinkLostWithinThreeCycles) {
   ASSERT_TRUE(Hold(robot, s.q_rad, 0.3));
   rig.bridge->Kill();  // SIGKILL: no goodbye
   // The closed socket is noticed at once; a silent bridge (stall above) within 2.5 cycles.
-  EXPECT_FALSE(robot.WaitForFrame(0.5));
+  // Frames the bridge sent just before it died may still be in the socket's buffer (a loaded
+  // machine delays this thread, not the kill): those are read first, then the loss.
+  int frames_after_kill = 0;
+  while (frames_after_kill < 10 && robot.WaitForFrame(0.5)) ++frames_after_kill;
+  EXPECT_LE(frames_after_kill, 3) << "frames read after the bridge was killed";
   EXPECT_TRUE(robot.link().Lost());
   EXPECT_TRUE(robot.link().Health().lost);
 }
