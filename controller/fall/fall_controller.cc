@@ -14,6 +14,7 @@
 
 #include "controller/heading.h"
 #include "controller/solver/inertia.h"
+#include "controller/solver/inverse_kinematics.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
 #include "controller/solver/solver_data.h"
@@ -28,7 +29,8 @@ struct FallController::Impl {
         predictor(params.predictor),
         planner(*model, predictor, params.planner),
         swing(*model, params.swing),
-        shaper(*model, params.shaper) {}
+        shaper(*model, params.shaper),
+        com_shift(*model, params.com_shift) {}
 
   // The stateless part of the configuration: safe at any time.
   void ApplyDetectorConfig() {
@@ -45,6 +47,7 @@ struct FallController::Impl {
     planner = SupportPlanner(*model, predictor, params.planner);
     swing = SwingLegTask(*model, params.swing);
     shaper = InertiaShaper(*model, params.shaper);
+    com_shift = ComShiftTask(*model, params.com_shift);
   }
 
   SupportPolygon CurrentPolygon() const {
@@ -103,37 +106,46 @@ struct FallController::Impl {
     return {p.x(), p.y(), params.predictor.ground_z_m};
   }
 
-  // What inertia shaping toward `azimuth` will do (the planner's shaped candidates): per stance
-  // foot, the shaper's CoM velocity relative to that foot at the trigger (its rates scaled into
-  // the joint speeds), integrated over the inertia error's decay, and the inertia it reaches.
-  ShapingEffect PredictShaping(double azimuth_rad, double time_to_fall_s) {
+  // What shaping toward `azimuth` will do (the planner's shaped candidates): per stance foot,
+  // the CoM shift's target (ComShiftTask) on the current polygon and on that foot's sole (a
+  // swing), reached to shaping_com_gain of the way, and the inertia the inertia task reaches.
+  // The shift's part against the CoM's motion (`u_W_fall`, horizontal unit) is left out: the
+  // shift cannot bring a CoM back that is falling away (a backward target while falling forward
+  // predicted a backward fall; the robot fell forward onto the object, Scenario.F_*).
+  ShapingEffect PredictShaping(double azimuth_rad, double time_to_fall_s,
+                               const Eigen::Vector2d& u_W_fall) {
     ShapingEffect e;
     e.valid = true;
     e.azimuth_rad = azimuth_rad;
     const Eigen::Matrix3d R_W_T = state.R_W_torso.toRotationMatrix();
     const double k = std::max(params.shaper.gain_1_s, 1e-3);
     const double reached = 1.0 - std::exp(-k * std::max(time_to_fall_s, 0.0));
-    const Eigen::Matrix3d I_G_W = RotateInertia(R_W_T, CentroidalInertia_T(data));
+    const double gain = params.shaping_com_shift ? params.planner.shaping_com_gain : 0.0;
+    const double ground_z = params.predictor.ground_z_m;
     for (Side stance : {Side::kLeft, Side::kRight}) {
-      // As Act will run it: about the stance sole's extreme point along f_d, the other foot held
-      // by J_{R−L}, the rates scaled as a whole into the joint speeds.
+      const Eigen::Isometry3d& X_W_A = state.X_W_foot[Index(stance)];
+      const Eigen::Vector2d c_A = (X_W_A.inverse() * state.p_W_com).head<2>();
+      auto Shift = [&](const Eigen::Vector2d* polygon_W, int n) {
+        if (n == 0) return Eigen::Vector3d::Zero().eval();
+        const ComShiftFeature f = com_shift.Feature_A(polygon_W, n, azimuth_rad, X_W_A, ground_z);
+        const Eigen::Vector2d t_A = com_shift.Target_A(f, c_A);
+        Eigen::Vector3d dp =
+            X_W_A.linear() * Eigen::Vector3d(t_A.x() - c_A.x(), t_A.y() - c_A.y(), 0.0);
+        dp.z() = 0.0;  // the fallen-height test stays on the measured CoM height
+        const double against = std::min(dp.head<2>().dot(u_W_fall), 0.0);
+        dp.head<2>() -= against * u_W_fall;
+        return (gain * dp).eval();
+      };
+      e.dp_W_com[Index(stance)] = Shift(state.support_polygon_W.data(), state.support_polygon_size);
       std::array<Eigen::Vector2d, 4> sole;
       for (int i = 0; i < 4; ++i) sole[i] = state.sole_corners_W[Index(stance)][i].head<2>();
-      const Eigen::Vector3d r = state.p_W_com - ShapingPivot_W(sole.data(), 4, azimuth_rad);
-      const Eigen::Matrix3d I_d =
-          shaper.DesiredInertiaAboutPivot_W(I_G_W, state.total_mass_kg, r, azimuth_rad);
-      Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
-      J1.leftCols<kNumLegCoords>() = ComputeFootToFootJacobian(*model, data);
-      CoordVector rates = shaper.RatesToward(data, R_W_T, stance, I_d, &J1, &r);
-      rates *= InertiaShaper::SpeedScale(*model, rates, CoordVector::Zero());
-      const Eigen::Vector3d v_W =
-          R_W_T * (ComputeComJacobian(*model, data, RootAtFoot(stance)) * rates);
-      Eigen::Vector3d dp = v_W * (reached / k * params.planner.shaping_com_gain);
-      dp.z() = 0.0;  // the fallen-height test stays on the measured CoM height
-      e.dp_W_com[Index(stance)] = dp;
+      e.dp_W_com_swing[Index(stance)] = Shift(sole.data(), 4);
     }
     const Eigen::Matrix3d I_W = RotateInertia(R_W_T, CentroidalInertia_T(data));
-    e.I_W_com = I_W + reached * (shaper.DesiredInertia_W(I_W, azimuth_rad) - I_W);
+    e.I_W_com =
+        params.shaping_inertia
+            ? Eigen::Matrix3d(I_W + reached * (shaper.DesiredInertia_W(I_W, azimuth_rad) - I_W))
+            : I_W;
     return e;
   }
 
@@ -153,8 +165,13 @@ struct FallController::Impl {
     if (!shaping_heading) shaping_heading = planner.SafestHeading_deg(in);
     const bool auto_mode = config.support_action == SupportAction::kAuto;
     if (shaping_heading && (config.inertia_shaping || auto_mode)) {
+      // The direction the CoM is falling in now (the default prediction's end point is no guide:
+      // at a lean trigger it can predict no fall).
+      const Eigen::Vector2d v = state.v_W_com.head<2>();
+      const Eigen::Vector2d u =
+          v.norm() > 0.01 ? Eigen::Vector2d(v.normalized()) : Eigen::Vector2d::Zero();
       in.shaping = PredictShaping(AzimuthRadFromHeadingDeg(*shaping_heading),
-                                  in.default_prediction.time_to_fall_s);
+                                  in.default_prediction.time_to_fall_s, u);
     }
     CandidateSummaries candidates;
     plan = planner.Plan(config.support_action, in, data, config.inertia_shaping, &candidates);
@@ -190,6 +207,13 @@ struct FallController::Impl {
           RotateInertia(state.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
       I_W_shaping_desired = shaper.DesiredInertiaAboutPivot_W(
           I_W, state.total_mass_kg, state.p_W_com - p_W_shaping_pivot, *shaping_azimuth);
+      // The CoM shift's target, in the stance ankle frame: the action's polygon's extreme point
+      // along f_d (ComShiftTask).
+      shaping_stance = plan.action != SupportAction::kNone ? OtherSide(plan.swing) : StanceSide();
+      com_shift_feature = com_shift.Feature_A(
+          plan.support_polygon_W.data(), plan.support_polygon_size, *shaping_azimuth,
+          state.X_W_foot[Index(shaping_stance)], params.predictor.ground_z_m);
+      if (plan.support_polygon_size == 0) shaping_azimuth.reset();  // nothing to shape toward
     }
     status.shaping_used = shaping_azimuth.has_value();
   }
@@ -207,7 +231,27 @@ struct FallController::Impl {
   void Act(double dt_s) {
     JointVector q = q_cmd;
     if (swing.active()) (void)swing.Update(state, state.time_s, data, q);
-    if (shaping_azimuth && dt_s > 0.0) {
+    if (shaping_azimuth && dt_s > 0.0 && params.shaping_com_shift) {
+      // The CoM shift, on the commanded angles after the swing task (a kinematic plan the
+      // servos follow), in the swing task's null space, else with the other foot held in the
+      // stance ankle frame (J_{R−L} holds p_R − p_L in the torso axes, which turn with the torso:
+      // the feet drifted 1.6 cm relative to each other over a 12 cm CoM shift, ComShiftTask test).
+      UpdateKinematics(*model, data, q, KinematicsDetail::kFramesAndCom);
+      Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
+      if (swing.active()) {
+        J1 = swing.TaskJacobian(data);
+      } else {
+        J1.leftCols<kNumLegCoords>() =
+            ComputeStepAndBodyJacobian(*model, data, shaping_stance).topRows<6>();
+      }
+      CoordVector rates = com_shift.Rates(data, shaping_stance, com_shift_feature, &J1);
+      CoordVector coords = CoordsFromJoints(*model, q);
+      const CoordVector used = (coords - CoordsFromJoints(*model, q_cmd)) / dt_s;
+      rates *= InertiaShaper::SpeedScale(*model, rates, used);
+      coords += rates * dt_s;
+      JointsFromCoords(*model, coords, q);
+    }
+    if (shaping_azimuth && dt_s > 0.0 && params.shaping_inertia) {
       UpdateKinematics(*model, data, state.q_rad);
       const Side stance = StanceSide();
       // The primary task: the swing leg's, else the foot-to-foot constraint, which keeps a
@@ -258,6 +302,9 @@ struct FallController::Impl {
   std::optional<double> shaping_azimuth;
   Eigen::Vector3d p_W_shaping_pivot = Eigen::Vector3d::Zero();
   Eigen::Matrix3d I_W_shaping_desired = Eigen::Matrix3d::Identity();
+  ComShiftTask com_shift;
+  Side shaping_stance = Side::kLeft;
+  ComShiftFeature com_shift_feature;
   Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
   double last_time_s = 0.0;
   FallTrigger last_trigger = FallTrigger::kNone;
@@ -352,6 +399,7 @@ void FallController::Update(const SensorFrame& sensors, const GroundTruth* truth
     case FallPhase::kFalling: {
       if (s.plan.action != SupportAction::kNone || s.shaping_azimuth) {
         s.swing.Start(s.plan, s.state, s.q_cmd, s.data, s.state.time_s);
+        s.swing.set_control_body(!(s.shaping_azimuth && s.params.shaping_com_shift));
         s.status.phase = FallPhase::kActing;
         s.Act(dt);
       }

@@ -15,6 +15,7 @@
 #include "controller/estimation/make_estimator.h"
 #include "controller/estimation/robot_state.h"
 #include "controller/fall/avoid_object.h"
+#include "controller/fall/com_shift_task.h"
 #include "controller/fall/fall_config.h"
 #include "controller/fall/fall_detector.h"
 #include "controller/fall/fall_outcome.h"
@@ -35,6 +36,11 @@ struct FallControllerParams {
   SupportPlannerConfig planner;
   SwingLegTaskConfig swing;
   InertiaShaperConfig shaper;
+  ComShiftTaskConfig com_shift;
+  // Inertia shaping runs as the CoM shift (ComShiftTask) toward the target pivot and/or the
+  // inertia task (InertiaShaper) in the primary task's null space.
+  bool shaping_com_shift = true;
+  bool shaping_inertia = true;
   double fallen_com_height_fraction = kFallenComHeightFraction;  // fallen: CoM below this × rest
   double fallen_lean_rad = 1.2;      // … or the torso leaning more than this
   double catch_height_m = 0.035;     // an unloaded sole this low catches a tilt (trigger check)

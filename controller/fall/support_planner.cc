@@ -198,8 +198,9 @@ FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPred
                                           Side stance, bool shaping, bool with_swing) const {
   if (!shaping || !in.shaping.valid) return p;
   FallPredictorInput out = p;
-  out.p_W_com +=
-      in.shaping.dp_W_com[Index(stance)] * (with_swing ? config_.shaping_swing_fraction : 1.0);
+  out.p_W_com += with_swing ? Eigen::Vector3d(in.shaping.dp_W_com_swing[Index(stance)] *
+                                              config_.shaping_swing_fraction)
+                            : in.shaping.dp_W_com[Index(stance)];
   out.I_W_com = in.shaping.I_W_com;
   return out;
 }

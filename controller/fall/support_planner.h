@@ -91,14 +91,13 @@ struct SupportPlannerConfig {
   // Untrustworthy step (heel pivot, rebound): the predicted heading turns more than this away
   // from the CoM velocity at landing, or the step is predicted to stop the fall.
   double max_step_reversal_deg = 100.0;
-  // Shaping model: the shaper's CoM motion relative to the stance foot at the trigger, v_s,
-  // integrated over the inertia error's decay (rate K_I): Δc = v_s (1 − e^(−K_I t_f)) / K_I ·
-  // shaping_com_gain; the prediction runs with c + Δc and the desired inertia. With a swing
-  // task (lift, step) the shaper works in its null space and moves the CoM much less:
-  // × shaping_swing_fraction. Both factors measured on the avoidance benchmark's shaped runs
-  // (docs/controller.md).
-  double shaping_com_gain = 0.5;
-  double shaping_swing_fraction = 0.2;
+  // Shaping model (ShapingEffect, FallController::PredictShaping): the CoM shift toward the
+  // polygon's extreme feature along f_d (ComShiftTask) reaches shaping_com_gain of its kinematic
+  // target by the time the pivot decides, with a swing task × shaping_swing_fraction; the
+  // prediction runs with c + Δc and the desired inertia. Both measured on the shaping rows of
+  // docs/reproduction.md (docs/controller.md *Shaping prediction*).
+  double shaping_com_gain = 0.9;
+  double shaping_swing_fraction = 1.0;
 };
 
 // A step's place in the planner's grid (swing time, direction, radius 1..n, yaw index).
@@ -127,7 +126,9 @@ struct SupportPlan {
 struct ShapingEffect {
   bool valid = false;
   double azimuth_rad = 0.0;                   // desired fall direction (world)
-  std::array<Eigen::Vector3d, 2> dp_W_com{};  // CoM shift with the left / right foot as stance
+  std::array<Eigen::Vector3d, 2> dp_W_com{};  // CoM shift, left / right foot as stance, on the
+                                              // current polygon (no swing)
+  std::array<Eigen::Vector3d, 2> dp_W_com_swing{};    // … on the stance sole (a lift, a step)
   Eigen::Matrix3d I_W_com = Eigen::Matrix3d::Zero();  // the desired centroidal inertia
 };
 

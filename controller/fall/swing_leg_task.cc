@@ -68,7 +68,7 @@ InverseKinematicsResult SwingLegTask::Update(const RobotState& state, double t_s
   InverseKinematicsTarget target;
   target.stance = stance_;
   target.X_S_swing = state.X_W_foot[Index(stance_)].inverse() * Target_W(t_s);  // world → S
-  target.control_body = true;
+  target.control_body = control_body_;
   target.X_S_torso = X_S_torso_;
   result = SolveInverseKinematics(*model_, data, target, config_.ik, q_cmd_rad);
   return result;

@@ -42,6 +42,9 @@ class SwingLegTask {
   void Start(const SupportPlan& plan, const RobotState& state, const JointVector& q_cmd_rad,
              SolverData& data, double t_s);
   void Stop() { active_ = false; }
+  // Whether the IK also holds the torso where it was relative to the stance foot (default); off
+  // while another task (ComShiftTask) moves the body in this task's null space.
+  void set_control_body(bool on) { control_body_ = on; }
   // Writes the leg joints of q_cmd_rad for time t_s. Returns the IK result.
   InverseKinematicsResult Update(const RobotState& state, double t_s, SolverData& data,
                                  JointVector& q_cmd_rad);
@@ -56,6 +59,7 @@ class SwingLegTask {
   SwingLegTaskConfig config_;
   bool active_ = false;
   bool step_ = false;
+  bool control_body_ = true;
   Side stance_ = Side::kLeft;
   double t0_s_ = 0.0, duration_s_ = 0.0;
   Eigen::Isometry3d X_W_swing0_ = Eigen::Isometry3d::Identity();
