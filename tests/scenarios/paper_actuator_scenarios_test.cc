@@ -100,9 +100,28 @@ TEST(PaperActuator, ShapingAfterALiftKeepsTheLiftedFootUp) {
   }
 }
 
+// (3) Lift right + shaping toward 0°: the CoM shift (ComShiftTask) puts the CoM over the left
+// sole's toe edge before the edge pivot sets in, so the robot falls forward, not over the
+// stance foot's right edge (paper: shaping "cancels the effect of foot lifting"). Aim 25° of 0°
+// in both profiles (measured 7.9° ideal, −4.6° nao_hardware; before the CoM shift 99.9° /
+// 89.5°), predicted within 15° (measured 12.3° / 0.1°).
+TEST(PaperActuator, ShapingAfterALiftFallsForward) {
+  for (const char* profile : kProfiles) {
+    TrialRequest r = Standing(profile, SupportAction::kLiftRight);
+    r.controller.inertia_shaping = true;
+    r.controller.target_heading_deg = 0.0;
+    const TrialResult result = RunScenario(r, std::string("act_e3_forward_") + profile);
+    const double h = Heading(result);
+    EXPECT_LE(std::abs(h), 25.0) << profile;
+    ASSERT_TRUE(result.predicted_heading_deg) << profile;
+    EXPECT_LE(HeadingDistanceDeg(*result.predicted_heading_deg, h), 15.0) << profile;
+  }
+}
+
 // (4) Single support, shaping toward 0°, 45°, 90°: the controller's predicted heading (the
-// planned shaping's effect included) is within 10° of the measured fall in the ideal profile
-// (the median aim; measured 0.6°, 1.6°, 0.2°). Before, the saturated, per-joint clipped
+// planned CoM shift included) is within 10° of the measured fall in the ideal profile (measured
+// 6.4°, 4.2°, 5.4°; the shaped falls now bend 7–37° from the unshaped 100°). Before the CoM
+// shift the falls bent ≤ 17°, predicted within 2°; before that the saturated, per-joint clipped
 // shaping moved the free leg at random: 17°, 3°, 20° off.
 TEST(PaperActuator, SingleSupportShapingFallsWherePredicted) {
   for (const double target : {0.0, 45.0, 90.0}) {
@@ -118,9 +137,10 @@ TEST(PaperActuator, SingleSupportShapingFallsWherePredicted) {
 }
 
 // (4) Single support on the left foot, pushed from the left: falls right (90° ± 20°) without
-// shaping; shaping toward 0° bends it toward forward by ≥ 5° (measured 17° in ideal, 14° on
-// nao_hardware: about the stance foot's edge shaping turns the fall by a few degrees; the aim of
-// 20° from 0° is not met, see docs/reproduction.md).
+// shaping; shaping toward 0° bends it toward forward by ≥ 20° (measured 37.5° in ideal, 28.7° on
+// nao_hardware: 62.9° / 67.2°; before the CoM shift 17° / 14°; the aim of 20° from 0° is not
+// met: at the trigger the robot already rolls over the right sole's outer edge,
+// docs/controller.md).
 TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
   for (const char* profile : kProfiles) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
@@ -130,8 +150,40 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
     shaped.controller.inertia_shaping = true;
     shaped.controller.target_heading_deg = 0.0;
     const double to0 = Heading(RunScenario(shaped, std::string("act_e4_shaping0_") + profile));
-    EXPECT_LT(to0, none - 5.0) << profile;
+    EXPECT_LT(to0, none - 20.0) << profile;
     EXPECT_GT(to0, 0.0) << profile;  // still on the right: the bend, not a flip
+  }
+}
+
+// (4) Single support, shaping toward 45°: the CoM shift moves the CoM toward the right sole's
+// front-outer corner and the fall turns ≥ 18° toward the diagonal from the unshaped fall
+// (measured 25.8° ideal, 24.9° nao_hardware: 74.6° / 71.0°; before the CoM shift 11.5° / 12.0°;
+// the aim 45° ± 20° is not met, docs/controller.md).
+TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
+  for (const char* profile : kProfiles) {
+    const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
+                                            std::string("act_e4_none45_") + profile));
+    TrialRequest r = SingleSupport(profile, SupportAction::kNone);
+    r.controller.inertia_shaping = true;
+    r.controller.target_heading_deg = 45.0;
+    const double h = Heading(RunScenario(r, std::string("act_e4_shaping45_") + profile));
+    EXPECT_LT(h, none - 18.0) << profile;
+    EXPECT_GT(h, 20.0) << profile;
+  }
+}
+
+// (3) Shaping alone toward 45° under the forward push (paper Fig. 8 e–f: a diagonal fall): the
+// CoM shift toward the right sole's outer toe corner, the feet held in the stance ankle frame,
+// turns it within 25° of 45° in both profiles (measured 32.3° ideal, 41.6° nao_hardware; before
+// the CoM shift 51.2° / −4.5°, and 16.4° / −0.1° while the feet were held in the torso axes and
+// slid).
+TEST(PaperActuator, ShapingAloneTurnsAForwardFallDiagonal) {
+  for (const char* profile : kProfiles) {
+    TrialRequest r = Standing(profile, SupportAction::kNone);
+    r.controller.inertia_shaping = true;
+    r.controller.target_heading_deg = 45.0;
+    const double h = Heading(RunScenario(r, std::string("act_e3_shaping45_") + profile));
+    EXPECT_NEAR(h, 45.0, 25.0) << profile;
   }
 }
 

@@ -56,12 +56,11 @@ TEST(Scenario, B_LiftingAFootBendsTheFallToThatSide) {
   EXPECT_LE(HeadingDistanceDeg(*right.predicted_heading_deg, *right.fall_heading_deg), 15.0);
 }
 
-// (c) Inertia shaping toward 0° after the lift: the fall over the stance foot's right edge is a
-// hinge, which shaping the locked inertia turns by a few degrees at most (docs/controller.md
-// *Inertia shaping*): measured 42.8° lifted, 43.0° shaped. Asserted: shaping does not push the
-// fall further from forward than the ±2° a different push force changes (b). (The 5° bend this
-// test asked for before came from the shaper's clipped, out-of-null-space motion, which drove
-// the lifted foot back toward the floor: PaperActuator.ShapingAfterALiftKeepsTheLiftedFootUp.)
+// (c) Inertia shaping toward 0° after the lift (steady force push): the CoM shift
+// (ComShiftTask) puts the CoM over the left sole's toe edge, so the robot falls forward instead
+// of over the stance foot's right edge: within 25° of forward (the experiment's aim; measured
+// 2.8°, lifted alone 47.8°). Before the CoM shift, shaping the locked inertia alone turned that
+// edge hinge by a few degrees: 39.9° shaped.
 TEST(Scenario, C_LiftPlusInertiaShapingTowardForward) {
   const TrialResult lift = RunScenario(Forward(SupportAction::kLiftRight), "c_lift_right");
   TrialRequest req = Forward(SupportAction::kLiftRight);
@@ -70,7 +69,8 @@ TEST(Scenario, C_LiftPlusInertiaShapingTowardForward) {
   const TrialResult shaped = RunScenario(req, "c_lift_right_shaping_0");
   ASSERT_TRUE(lift.fell);
   ASSERT_TRUE(shaped.fell);
-  EXPECT_LE(std::abs(*shaped.fall_heading_deg), std::abs(*lift.fall_heading_deg) + 2.0);
+  EXPECT_LE(std::abs(*shaped.fall_heading_deg), 25.0);
+  EXPECT_GT(std::abs(*lift.fall_heading_deg), 40.0);  // the lift alone still bends it
 }
 
 // The single-support flip (issue 14): pushed from the left just above the smallest toppling push,
@@ -91,11 +91,9 @@ TEST(Scenario, SingleSupportFallsRightJustAboveTheTopplingPush) {
 }
 
 // (d) Single support on the left leg, pushed from the left: falls right (±15°: the support
-// foot's right edge is the hinge); inertia shaping alone toward 0° falls ≥ 10° more forward than
-// toward 90°. (Measured 86°, 83°, 100° for 0°, 45°, 90°: about the edge hinge shaping turns the
-// fall by a few degrees, docs/controller.md *Inertia shaping*. The ≥ 10° steps between all three
-// targets this test asked before came with the hovering foot catching the robot and the
-// saturated shaper moving the free leg; neither happens now.)
+// foot's right edge is the hinge); inertia shaping alone toward 0° falls ≥ 20° more forward than
+// toward 90° (measured 62.2°, 69.9°, 94.2° for 0°, 45°, 90° with the CoM shift, ComShiftTask;
+// before it 86°, 83°, 100°: the inertia task alone turns an edge hinge by a few degrees).
 TEST(Scenario, D_InertiaShapingAloneOrdersTheFall) {
   const double F = 1.5 * kSingleLeftLateralMin_N;
   const TrialResult none = RunScenario(SteadyPush("single_support_left", 90.0, F), "d_none");
@@ -112,7 +110,7 @@ TEST(Scenario, D_InertiaShapingAloneOrdersTheFall) {
     ASSERT_TRUE(r.fell) << targets[i];
     h[i] = *r.fall_heading_deg;
   }
-  EXPECT_LE(h[0] + 10.0, h[2]);
+  EXPECT_LE(h[0] + 20.0, h[2]);
 }
 
 // (e) Single support, stepping with the right foot toward +45° (right-forward) and +135°
