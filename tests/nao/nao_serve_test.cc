@@ -68,6 +68,17 @@ struct ServeRig {
   json Health() const { return Get(port, "/api/v1/health").Json(); }
   json Robot() const { return Get(port, "/api/v1/robot").Json(); }
 
+  // The health once it shows the link lost, polled for at most timeout_s (then the last one).
+  json HealthOnceLinkLost(double timeout_s) const {
+    json health = Health();
+    for (const auto t0 = Clock::now();
+         !health["robot"]["link"]["lost"].get<bool>() && SecondsSince(t0) < timeout_s;
+         health = Health()) {
+      std::this_thread::sleep_for(10ms);
+    }
+    return health;
+  }
+
   // Waits (bounded) until the bridge reports `safety` in the robot's frames.
   bool WaitForSafety(const std::string& safety, double timeout_s) const {
     const auto t0 = Clock::now();
@@ -377,12 +388,7 @@ TEST(NaoServe, StalledRobotAndKilledBridgeAreSeenAsLinkLost) {
   EXPECT_LE(seen_s, 1.0);  // the closed socket is seen at once; loose for a loaded machine
   // The health says so too (polled, bounded: on a loaded machine the stall above can end in a
   // reconnect whose second link_lost event is the one read here, before the kill is seen).
-  json health = s.Health();
-  for (const auto t0 = Clock::now();
-       !health["robot"]["link"]["lost"].get<bool>() && SecondsSince(t0) < 3.0;
-       health = s.Health()) {
-    std::this_thread::sleep_for(10ms);
-  }
+  const json health = s.HealthOnceLinkLost(3.0);
   EXPECT_TRUE(health["robot"]["link"]["lost"].get<bool>()) << health.dump();
   EXPECT_FALSE(health["controller_enabled"].get<bool>());
   const HttpResult push = Post(s.port, "/api/v1/push", LiftRightPush().dump());
@@ -491,12 +497,7 @@ TEST(NaoServe, RetryingASilentBridgeDoesNotHoldTheLoop) {
   ASSERT_TRUE(s.WaitForSafety("active", 5.0));
   const std::uint16_t link_port = s.rig.link_port;
   s.rig.bridge->Kill();
-  json health = s.Health();
-  for (const auto t0 = Clock::now();
-       !health["robot"]["link"]["lost"].get<bool>() && SecondsSince(t0) < 3.0;
-       health = s.Health()) {
-    std::this_thread::sleep_for(10ms);
-  }
+  const json health = s.HealthOnceLinkLost(3.0);
   ASSERT_TRUE(health["robot"]["link"]["lost"].get<bool>()) << health.dump();
   std::unique_ptr<SilentListener> silent;
   for (int i = 0; i < 100 && !(silent && silent->fd >= 0); ++i) {  // the port frees at once
