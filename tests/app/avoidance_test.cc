@@ -83,11 +83,12 @@ TEST(Avoidance, ALayoutTheStandingRobotTouchesIsDrawnAgain) {
 // median 9.5° over 27 lift trials. Before the edge-hinge rule (FallPredictor: an edge carries the
 // robot as a hinge only with the CoM over it) auto avoided 7 (0.538) and the lift median was
 // 13.3°: both floors below fail without it. With the CoM shift in inertia shaping (ComShiftTask)
-// the shaped actions avoid more (15 avoidable cases, was 13) and auto avoids 7 of them (0.467,
+// the shaped actions avoid more (15 avoidable cases, was 13) and auto avoided 7 of them (0.467,
 // was 8 / 13 = 0.615): auto now picks shaped candidates whose predictions move more (shaping
-// |pred − meas| median 23.8° here); on 200 cases 78 / 111 (70.3 %, was 77 / 105, 73.3 %). The
-// floor is the measured rate. The 95 % aim is not met yet (docs/controller.md,
-// "Avoidance benchmark").
+// |pred − meas| median 23.8° here); on 200 cases 78 / 111 (70.3 %, was 77 / 105, 73.3 %). With
+// the layouts drawn again where the standing robot touches an object (323f92b): 16 avoidable,
+// auto 8 (0.50); 200 cases 82 / 118 (69.5 %). The floor is the lowest measured rate. The 95
+// % aim is not met yet (docs/controller.md, "Avoidance benchmark").
 TEST(Avoidance, QuickRunMeetsItsFloor) {
   AvoidanceSpec spec;
   spec.cases = 30;
