@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "controller/fall/swing_reaction.h"
 #include "controller/heading.h"
 #include "controller/solver/kinematics.h"
 
@@ -319,6 +320,16 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
     }
     at_landing[ti] = p;
   }
+  // The swing leg's reaction turns the robot about the stance pivot (swing_reaction.h).
+  SwingLegMass leg;
+  SwingPivot pivot;
+  if (config_.model_swing_reaction) {
+    leg = SwingLegMassOf(*model_, data, s, swing);
+    pivot = SwingPivotOf(
+        stance,
+        search_predictor_.Predict(stance, Shaped(in, in.predictor, stance_side, shaping, true)),
+        predictor_->config().ground_z_m);
+  }
   std::array<Eigen::Vector2d, 8> pts;
   // One grid cell: (swing time, direction, radius index 1..n_radii, yaw index). Scores it with
   // the search predictor (coarse) or the full one; fills *out when given and the cell is possible.
@@ -345,13 +356,18 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
         if (QuadCircleDistance(foot, o.p_W) < o.radius_m + config_.object_clearance_m) return -kInf;
       }
     }
+    FallPredictorInput p = at_landing[ti];
+    SwingReaction reaction;
+    if (leg.valid && pivot.valid) {
+      reaction = ComputeSwingReaction(leg, pivot, p, target - p_swing, config_.swing_spin_fraction);
+      p = ApplySwingReaction(p, pivot, reaction);
+    }
     for (int i = 0; i < 4; ++i) {
-      pts[i] = stance_xy[i];
+      pts[i] = SpinAboutPivot(stance_xy[i], pivot, reaction);
       pts[4 + i] = foot[i];
     }
     SupportPolygon poly;
     (void)poly.SetConvexHull(pts);
-    const FallPredictorInput& p = at_landing[ti];
     FallPrediction pred = (accurate ? *predictor_ : search_predictor_).Predict(poly, p);
     pred.time_to_fall_s += taus[ti];
     SupportPlan c;

@@ -8,7 +8,8 @@
 // world; the step may reach v_d · zone_speed_fraction · τ with τ = time to fall − margin. Grid:
 // radii × directions × foot yaws; candidates overlapping the stance sole or beyond max_step_m are
 // dropped. A step's polygon is the hull of the stance sole and the landed swing sole; the CoM is
-// propagated on the stance sole alone until landing, then the heading is predicted.
+// propagated on the stance sole alone until landing, turned about the stance pivot by the swing
+// leg's reaction (swing_reaction.h; the stance sole spun with it), then the heading is predicted.
 //
 // Coarse-to-fine step search (auto): a coarse pass over every other direction (half and full
 // reach, middle yaw) for each swing time, then every radius and yaw around the best refine_count
@@ -72,6 +73,11 @@ struct SupportPlannerConfig {
   // The search ranks step candidates with the predictor at this multiple of its integration
   // step (ω·Δt ≈ 0.1 at 16 ms: enough to rank); the chosen step is predicted at full accuracy.
   int search_step_factor = 8;
+  // Swing reaction (swing_reaction.h): the rest of the robot turns against the swing leg about
+  // the stance pivot; each step candidate is predicted from the CoM state turned by it, on the
+  // stance sole spun about the pivot. spin_fraction scales the spin about the vertical.
+  bool model_swing_reaction = true;
+  double swing_spin_fraction = 1.0;
   double lift_unload_time_s = 0.04;  // a lifted foot stops carrying load after this
   double sole_clearance_m = 0.005;   // gap kept between soles
   double object_clearance_m = 0.03;  // a landing sole keeps this gap to every object

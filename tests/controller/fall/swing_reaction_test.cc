@@ -1,0 +1,107 @@
+// SwingReaction on the NAO model (real kinematics and masses): the swing leg's mass that moves
+// with the foot, and the sense and size of the turn a swing gives the rest of the robot about the
+// stance pivot — the spin about the vertical over an outer edge (a sideways fall, the inner foot
+// stepping) and the tilt about a heel edge (a backward fall, the foot thrown forward).
+#include "controller/fall/swing_reaction.h"
+
+#include <gtest/gtest.h>
+
+#include "controller/fall/fall_controller.h"
+#include "controller/heading.h"
+#include "controller/solver/inertia.h"
+#include "controller/solver/kinematics.h"
+#include "tests/controller/fall/fall_test_util.h"
+
+namespace safefall {
+namespace {
+
+struct Standing {
+  std::shared_ptr<const RobotModel> model;
+  RobotState state;
+  FallPredictorInput in;
+  SwingLegMass left;
+};
+
+Standing StandingRobot() {
+  Standing s;
+  SensorFrame sensors;
+  GroundTruth truth;
+  auto c = testing::StandingController(sensors, truth);
+  if (!c) return s;
+  s.model = c->model();
+  s.state = c->state();
+  SolverData data(*s.model);
+  UpdateKinematics(*s.model, data, s.state.q_rad, KinematicsDetail::kFull);
+  s.left = SwingLegMassOf(*s.model, data, s.state, Side::kLeft);
+  s.in.p_W_com = s.state.p_W_com;
+  s.in.mass_kg = s.state.total_mass_kg;
+  s.in.I_W_com = RotateInertia(s.state.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
+  return s;
+}
+
+TEST(SwingReaction, TheLegMassMovingWithTheFootIsPartOfTheLeg) {
+  const Standing s = StandingRobot();
+  ASSERT_TRUE(s.left.valid);
+  // The NAO's leg below the hip weighs ≈ 1 kg of 5.3 kg; the thigh moves about half as far as
+  // the foot, the foot all the way.
+  EXPECT_GT(s.left.moving_mass_kg, 0.3);
+  EXPECT_LT(s.left.moving_mass_kg, 1.2);
+  // Its weighted CoM lies above the ankle (the shank and the thigh), not beside it.
+  EXPECT_GT(s.left.S_W.z(), 0.0);
+  EXPECT_LT(s.left.S_W.head<2>().norm() / s.left.moving_mass_kg, 0.05);
+}
+
+TEST(SwingReaction, AnInnerFootSteppingForwardSpinsASidewaysFallTowardTheFront) {
+  const Standing s = StandingRobot();
+  ASSERT_TRUE(s.left.valid);
+  // Tipping to the right over the right sole's outer edge (a hinge along x).
+  SwingPivot pivot;
+  pivot.valid = true;
+  pivot.hinge = true;
+  pivot.e_W = Eigen::Vector3d::UnitX();
+  double outer_y = 1e9;
+  for (const Eigen::Vector3d& c : s.state.sole_corners_W[Index(Side::kRight)])
+    outer_y = std::min(outer_y, c.y());
+  pivot.p_W = {s.state.X_W_foot[Index(Side::kRight)].translation().x(), outer_y, 0.0};
+  const SwingReaction fwd = ComputeSwingReaction(s.left, pivot, s.in, {0.10, 0.0}, 1.0);
+  // The left leg moving forward on the left of the pivot: the rest turns counter-clockwise, so
+  // the fall to the right (heading −90°) turns toward the front. Size: h_z ≈ m_f · 0.15 m ·
+  // 0.1 m over I_zz about the edge ≈ 0.05 kg·m²: ≈ 5–25°.
+  EXPECT_GT(fwd.dtheta_W.z(), 5.0 / kDegPerRad);
+  EXPECT_LT(fwd.dtheta_W.z(), 25.0 / kDegPerRad);
+  EXPECT_NEAR(fwd.dtheta_W.x(), 0.0, 1e-9);  // no tilt about the edge from a swing along it
+  EXPECT_NEAR(fwd.dtheta_W.y(), 0.0, 1e-9);  // the floor stops the tilt across it
+  // Backward: the other sense; no spin fraction: no spin.
+  const SwingReaction back = ComputeSwingReaction(s.left, pivot, s.in, {-0.10, 0.0}, 1.0);
+  EXPECT_NEAR(back.dtheta_W.z(), -fwd.dtheta_W.z(), 1e-9);
+  EXPECT_NEAR(ComputeSwingReaction(s.left, pivot, s.in, {0.10, 0.0}, 0.0).dtheta_W.z(), 0.0, 1e-12);
+  // Applied: the CoM turns about the pivot (counter-clockwise seen from above) and moves with
+  // the leg; the stance sole spins with it.
+  const FallPredictorInput after = ApplySwingReaction(s.in, pivot, fwd);
+  EXPECT_GT(after.p_W_com.x(), s.in.p_W_com.x());
+  const Eigen::Vector2d corner =
+      SpinAboutPivot(pivot.p_W.head<2>() + Eigen::Vector2d(0.05, 0.0), pivot, fwd);
+  EXPECT_GT(corner.y(), pivot.p_W.y());
+}
+
+TEST(SwingReaction, AFootThrownForwardTipsABackwardFallFurtherBack) {
+  const Standing s = StandingRobot();
+  ASSERT_TRUE(s.left.valid);
+  // Tipping backward over the right heel edge (a hinge along y).
+  SwingPivot pivot;
+  pivot.valid = true;
+  pivot.hinge = true;
+  pivot.e_W = Eigen::Vector3d::UnitY();
+  double heel_x = 1e9;
+  for (const Eigen::Vector3d& c : s.state.sole_corners_W[Index(Side::kRight)])
+    heel_x = std::min(heel_x, c.x());
+  pivot.p_W = {heel_x, s.state.X_W_foot[Index(Side::kRight)].translation().y(), 0.0};
+  const SwingReaction r = ComputeSwingReaction(s.left, pivot, s.in, {0.10, 0.0}, 1.0);
+  // Rotation about +y by a negative angle moves the CoM (above the pivot) toward −x: back.
+  EXPECT_LT(r.dtheta_W.y(), -0.5 / kDegPerRad);
+  const FallPredictorInput after = ApplySwingReaction(s.in, pivot, r);
+  EXPECT_LT(after.p_W_com.x() - r.dp_W_com.x(), s.in.p_W_com.x());
+}
+
+}  // namespace
+}  // namespace safefall
