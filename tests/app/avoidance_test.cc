@@ -78,17 +78,13 @@ TEST(Avoidance, ALayoutTheStandingRobotTouchesIsDrawnAgain) {
 
 // Quick benchmark (30 cases, real physics, seed 1, ≈ 10 s): objects placed in every uncontrolled
 // fall's path; auto avoids them in at least the stated floor of the avoidable cases, never hits an
-// object where no control would have missed it, and its lift predictions hold. Measured on these
-// 30 cases: 24 falls, 13 avoidable, auto avoids 8 (0.615), no control 0; lift |pred − meas|
-// median 9.5° over 27 lift trials. Before the edge-hinge rule (FallPredictor: an edge carries the
-// robot as a hinge only with the CoM over it) auto avoided 7 (0.538) and the lift median was
-// 13.3°: both floors below fail without it. With the CoM shift in inertia shaping (ComShiftTask)
-// the shaped actions avoid more (15 avoidable cases, was 13) and auto avoided 7 of them (0.467,
-// was 8 / 13 = 0.615): auto now picks shaped candidates whose predictions move more (shaping
-// |pred − meas| median 23.8° here); on 200 cases 78 / 111 (70.3 %, was 77 / 105, 73.3 %). With
-// the layouts drawn again where the standing robot touches an object (323f92b): 16 avoidable,
-// auto 8 (0.50); 200 cases 82 / 118 (69.5 %). The floor is the lowest measured rate. The 95
-// % aim is not met yet (docs/controller.md, "Avoidance benchmark").
+// object where no control would have missed it, and its lift and step predictions hold. Measured
+// on these 30 cases: 24 falls, 14 avoidable, auto avoids 11 (0.786), no control 0; lift |pred −
+// meas| median 9.5° over 27 lift trials; step median 14.3° over 42 step trials. Without the swing
+// leg's reaction in the step prediction (SwingReaction) auto avoided 8 of 13 (0.615) and the step
+// median was 24.1° (32 trials): both step floors below fail without it; before the edge-hinge rule
+// (FallPredictor) the lift median was 13.3°. The 95 % aim is not met yet
+// (docs/controller.md, "Avoidance benchmark").
 TEST(Avoidance, QuickRunMeetsItsFloor) {
   AvoidanceSpec spec;
   spec.cases = 30;
@@ -100,7 +96,7 @@ TEST(Avoidance, QuickRunMeetsItsFloor) {
   EXPECT_GE(s.falls, 20);
   EXPECT_GE(s.avoidable, 10);
   EXPECT_EQ(s.auto_worse_than_none, 0);
-  EXPECT_GE(s.AutoRate(), 0.45);
+  EXPECT_GE(s.AutoRate(), 0.7);
   EXPECT_GT(s.auto_mean_clearance_m, s.none_mean_clearance_m);
   // Objects were really placed on the uncontrolled path: no control hits in most cases.
   EXPECT_LE(s.none_avoided_all, s.falls / 2);
@@ -108,6 +104,10 @@ TEST(Avoidance, QuickRunMeetsItsFloor) {
   ASSERT_GE(lift.size(), 15u);
   std::nth_element(lift.begin(), lift.begin() + lift.size() / 2, lift.end());
   EXPECT_LE(lift[lift.size() / 2], 11.0) << "median lift |predicted - measured| [deg]";
+  std::vector<double> step = s.step_errors_deg;
+  ASSERT_GE(step.size(), 20u);
+  std::nth_element(step.begin(), step.begin() + step.size() / 2, step.end());
+  EXPECT_LE(step[step.size() / 2], 18.0) << "median step |predicted - measured| [deg]";
 }
 
 }  // namespace
