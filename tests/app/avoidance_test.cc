@@ -79,12 +79,12 @@ TEST(Avoidance, ALayoutTheStandingRobotTouchesIsDrawnAgain) {
 // Quick benchmark (30 cases, real physics, seed 1, ≈ 10 s): objects placed in every uncontrolled
 // fall's path; auto avoids them in at least the stated floor of the avoidable cases, never hits an
 // object where no control would have missed it, and its lift and step predictions hold. Measured
-// on these 30 cases: 24 falls, 14 avoidable, auto avoids 11 (0.786), no control 0; lift |pred −
-// meas| median 9.5° over 27 lift trials; step median 14.3° over 42 step trials. Without the swing
-// leg's reaction in the step prediction (SwingReaction) auto avoided 8 of 13 (0.615) and the step
-// median was 24.1° (32 trials): both step floors below fail without it; before the edge-hinge rule
-// (FallPredictor) the lift median was 13.3°. The 95 % aim is not met yet
-// (docs/controller.md, "Avoidance benchmark").
+// on these 30 cases (with the layout redraws): 15 avoidable, auto avoids 12 (0.80), no control 0;
+// lift |pred − meas| median 6.9° over 33 lift trials; step median 14.9° over 49 step trials.
+// Without the swing leg's reaction in the step prediction (SwingReaction) auto avoided 9 of 14
+// (0.643) and the step median was 23.2° (38 trials): both step floors below fail without it;
+// before the edge-hinge rule (FallPredictor) the lift median was 13.3°. The 95 % aim is
+// not met yet (docs/controller.md, "Avoidance benchmark").
 TEST(Avoidance, QuickRunMeetsItsFloor) {
   AvoidanceSpec spec;
   spec.cases = 30;
