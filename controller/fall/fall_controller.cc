@@ -9,6 +9,7 @@
 #include "controller/fall/fall_controller.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
 
@@ -207,13 +208,23 @@ struct FallController::Impl {
           RotateInertia(state.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
       I_W_shaping_desired = shaper.DesiredInertiaAboutPivot_W(
           I_W, state.total_mass_kg, state.p_W_com - p_W_shaping_pivot, *shaping_azimuth);
-      // The CoM shift's target, in the stance ankle frame: the action's polygon's extreme point
-      // along f_d (ComShiftTask).
+      // The CoM shift's target, in the stance ankle frame (ComShiftTask): the extreme point
+      // along f_d of the polygon the prediction shifted the CoM on (PredictShaping) — the
+      // stance sole for a lift or a step (a step's polygon with the landed foot is 10–20 cm
+      // wider: shifting toward it while the foot swings tipped the robot over the stance sole
+      // before the landing), else the action's polygon.
       shaping_stance = plan.action != SupportAction::kNone ? OtherSide(plan.swing) : StanceSide();
-      com_shift_feature = com_shift.Feature_A(
-          plan.support_polygon_W.data(), plan.support_polygon_size, *shaping_azimuth,
-          state.X_W_foot[Index(shaping_stance)], params.predictor.ground_z_m);
-      if (plan.support_polygon_size == 0) shaping_azimuth.reset();  // nothing to shape toward
+      std::array<Eigen::Vector2d, 4> sole;
+      for (int i = 0; i < 4; ++i)
+        sole[i] = state.sole_corners_W[Index(shaping_stance)][i].head<2>();
+      const bool swings = plan.action != SupportAction::kNone;
+      com_shift_active = swings || plan.support_polygon_size > 0;
+      if (com_shift_active) {
+        com_shift_feature =
+            com_shift.Feature_A(swings ? sole.data() : plan.support_polygon_W.data(),
+                                swings ? 4 : plan.support_polygon_size, *shaping_azimuth,
+                                state.X_W_foot[Index(shaping_stance)], params.predictor.ground_z_m);
+      }
     }
     status.shaping_used = shaping_azimuth.has_value();
   }
@@ -231,7 +242,7 @@ struct FallController::Impl {
   void Act(double dt_s) {
     JointVector q = q_cmd;
     if (swing.active()) (void)swing.Update(state, state.time_s, data, q);
-    if (shaping_azimuth && dt_s > 0.0 && params.shaping_com_shift) {
+    if (shaping_azimuth && com_shift_active && dt_s > 0.0 && params.shaping_com_shift) {
       // The CoM shift, on the commanded angles after the swing task (a kinematic plan the
       // servos follow), in the swing task's null space, else with the other foot held in the
       // stance ankle frame (J_{R−L} holds p_R − p_L in the torso axes, which turn with the torso:
@@ -305,6 +316,7 @@ struct FallController::Impl {
   ComShiftTask com_shift;
   Side shaping_stance = Side::kLeft;
   ComShiftFeature com_shift_feature;
+  bool com_shift_active = false;  // a polygon to shift toward (else the inertia task alone)
   Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
   double last_time_s = 0.0;
   FallTrigger last_trigger = FallTrigger::kNone;

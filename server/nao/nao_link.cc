@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -20,17 +21,19 @@ double NaoLink::Now() const { return std::chrono::duration<double>(Clock::now() 
 bool NaoLink::Connect(std::string* error, double timeout_s) {
   Close();
   if (timeout_s < 0.0) timeout_s = options_.connect_timeout_s;
+  const double deadline = Now() + timeout_s;  // the connect and the hello together
   fd_ = net::ConnectTcp(options_.host, options_.port, timeout_s, error);
   if (fd_ < 0) return false;
   reader_.Clear();
   gate_.Reset();
   last_seq_ = 0;
   // The bridge speaks first.
-  const double deadline = Now() + timeout_s;
   std::vector<std::uint8_t> payload;
   for (;;) {
     if (reader_.Next(&payload)) break;
-    if (reader_.Broken() || Now() > deadline || !ReadSome(100)) {
+    const double left_s = deadline - Now();
+    if (reader_.Broken() || left_s <= 0.0 ||
+        !ReadSome(static_cast<int>(std::ceil(std::min(left_s, 0.1) * 1e3)))) {
       *error = "no hello from the bridge at " + options_.host + ":" + std::to_string(options_.port);
       Close();
       return false;

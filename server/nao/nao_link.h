@@ -56,7 +56,7 @@ class NaoLink {
   NaoLink(const NaoLink&) = delete;
   NaoLink& operator=(const NaoLink&) = delete;
 
-  // Connects and exchanges hellos (waits for the bridge's), each within timeout_s (< 0: the
+  // Connects and exchanges hellos (waits for the bridge's), both within timeout_s (< 0: the
   // options' connect_timeout_s). False with *error on failure.
   [[nodiscard]] bool Connect(std::string* error, double timeout_s = -1.0);
   bool connected() const { return fd_ >= 0; }

@@ -1,6 +1,7 @@
 #include "server/nao/nao_robot.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -10,8 +11,11 @@ NaoRobot::NaoRobot(NaoLinkOptions options) : link_(std::move(options)) {}
 
 bool NaoRobot::Connect(std::string* error, double timeout_s) {
   has_frame_ = false;
+  const auto t0 = std::chrono::steady_clock::now();
   if (!link_.Connect(error, timeout_s)) return false;
-  const double frame_timeout_s = timeout_s < 0.0 ? 1.0 : timeout_s;
+  const double spent_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double frame_timeout_s = timeout_s < 0.0 ? 1.0 : std::max(timeout_s - spent_s, 0.001);
   if (!WaitForFrame(frame_timeout_s)) {
     char what[96];
     std::snprintf(what, sizeof what, "connected, but no sensor frame from the bridge within %g s",

@@ -18,8 +18,8 @@ class NaoRobot final : public RobotInterface {
  public:
   explicit NaoRobot(NaoLinkOptions options);
 
-  // Connects to the bridge and waits for the first sensor frame: the connect, the hello and the
-  // frame each within timeout_s (< 0: the link's connect_timeout_s, and 1 s for the frame).
+  // Connects to the bridge and waits for the first sensor frame, all within timeout_s (< 0: the
+  // link's connect_timeout_s for the connect and hello, then 1 s for the frame).
   [[nodiscard]] bool Connect(std::string* error, double timeout_s = -1.0);
   // Waits for the next sensor frame (true), or times out / loses the link (false).
   bool WaitForFrame(double timeout_s);
