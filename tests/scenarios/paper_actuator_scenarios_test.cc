@@ -206,8 +206,10 @@ TEST(PaperActuator, SteppingOrdersTheFallLikeTheTarget) {
 // (5) The same steps on nao_hardware: the robot tips over the left sole's outer edge, where the
 // FSRs (inside the edge) read almost nothing, so the estimate called the stance foot unloaded and
 // the planner refused the step (fell at 101° for both targets). A sole on the floor carries the
-// robot too: the step is taken and the falls are ordered like the targets (measured 64°, 122° on
-// the curved sole).
+// robot too: the step is taken and the falls are ordered like the targets. Measured 44° (predicted
+// 46°) and 122° on the curved sole with the swing leg's reaction in the step prediction
+// (SwingReaction); 64° toward 45° before it, off the aim of 15°. Off the nominal push the 45° row
+// spreads 35–73° (docs/reproduction.md, sensitivity of e5).
 TEST(PaperActuator, SteppingOnHardwareProfileTakesTheStep) {
   TrialRequest fwd = SingleSupport("nao_hardware", SupportAction::kStepRight);
   fwd.controller.target_heading_deg = 45.0;
@@ -218,6 +220,7 @@ TEST(PaperActuator, SteppingOnHardwareProfileTakesTheStep) {
   EXPECT_EQ(r45.support_action_used, "step_right");
   EXPECT_EQ(r135.support_action_used, "step_right");
   EXPECT_GT(Heading(r135), Heading(r45) + 30.0);
+  EXPECT_LE(HeadingDistanceDeg(Heading(r45), 45.0), 15.0);
   EXPECT_LE(HeadingDistanceDeg(Heading(r135), 135.0), 15.0);
 }
 
