@@ -48,19 +48,36 @@ Eigen::Vector2d ComShiftTask::Target_A(const ComShiftFeature& feature,
   return along * f + s * a;
 }
 
-Eigen::Vector2d ComShiftTask::Com_A(const SolverData& data, Side stance) {
+Eigen::Isometry3d ComShiftTask::GroundFrame_W(const Eigen::Isometry3d& X_W_A) {
+  const Eigen::Matrix3d& R = X_W_A.linear();
+  const double yaw_rad = std::atan2(R(1, 0), R(0, 0));
+  Eigen::Isometry3d X_W_G = Eigen::Isometry3d::Identity();
+  X_W_G.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_W_G.translation() = X_W_A.translation();
+  return X_W_G;
+}
+
+Eigen::Vector2d ComShiftTask::Com_A(const SolverData& data, Side stance,
+                                    const Eigen::Isometry3d& X_G_A) {
   const Eigen::Isometry3d& X_T_A = FootPose_T(data, stance);
-  return (X_T_A.inverse() * Com_T(data)).head<2>();
+  return (X_G_A * (X_T_A.inverse() * Com_T(data))).head<2>();
+}
+
+Eigen::Matrix<double, 2, kNumCoords> ComShiftTask::ComJacobian(const SolverData& data, Side stance,
+                                                               const Eigen::Matrix3d& R_G_A) const {
+  const Eigen::Matrix3d R_G_T = R_G_A * FootPose_T(data, stance).linear().transpose();
+  Eigen::Matrix<double, 2, kNumCoords> J =
+      (R_G_T * ComputeComJacobian(*model_, data, RootAtFoot(stance))).topRows<2>();
+  J.rightCols<kNumHeadCoords>().setZero();
+  if (!config_.use_arms) J.middleCols<2 * kNumArmCoords>(kLeftArmCoord0).setZero();
+  return J;
 }
 
 CoordVector ComShiftTask::Rates(const SolverData& data, Side stance, const ComShiftFeature& feature,
-                                const Eigen::Matrix<double, 6, kNumCoords>* J1) const {
-  const Eigen::Matrix3d R_A_T = FootPose_T(data, stance).linear().transpose();
-  Eigen::Matrix<double, 2, kNumCoords> J =
-      (R_A_T * ComputeComJacobian(*model_, data, RootAtFoot(stance))).topRows<2>();
-  J.rightCols<kNumHeadCoords>().setZero();
-  if (!config_.use_arms) J.middleCols<2 * kNumArmCoords>(kLeftArmCoord0).setZero();
-  const Eigen::Vector2d c_A = Com_A(data, stance);
+                                const Eigen::Matrix<double, 6, kNumCoords>* J1,
+                                const Eigen::Isometry3d& X_G_A) const {
+  const Eigen::Matrix<double, 2, kNumCoords> J = ComJacobian(data, stance, X_G_A.linear());
+  const Eigen::Vector2d c_A = Com_A(data, stance, X_G_A);
   Eigen::Vector2d v_d = config_.gain_1_s * (Target_A(feature, c_A) - c_A);
   const double speed = v_d.norm();
   if (speed > config_.max_speed_m_s) v_d *= config_.max_speed_m_s / speed;

@@ -66,12 +66,28 @@ class ComShiftTask {
   // edge_inset_m of its ends). Only what decides the pivot is asked; the rest is left as it is.
   Eigen::Vector2d Target_A(const ComShiftFeature& feature, const Eigen::Vector2d& c_A) const;
 
-  // The CoM in the stance ankle frame A, x-y, at `data`'s angles.
-  static Eigen::Vector2d Com_A(const SolverData& data, Side stance);
+  // The gravity-aligned frame G at the stance ankle: origin at the ankle, z up, x the foot's
+  // x projected on the floor (yaw only). A foot already tilted at the trigger (e4: rolling over
+  // the sole's outer edge) has an ankle-frame x-y that is not the floor's (≈ 2.6 cm at 5° of
+  // tilt over the CoM's 30 cm height); G's is. The controller sets the target in G at the
+  // trigger and passes X_G_A (G from the measured foot pose now) each tick.
+  static Eigen::Isometry3d GroundFrame_W(const Eigen::Isometry3d& X_W_A);
 
-  // Coordinate rates (23 × 1) [rad/s] toward Target_A. `J1` (6 × 23) may be null.
+  // The CoM in the frame X_G_A maps the stance ankle frame A into (identity: A itself), x-y, at
+  // `data`'s angles.
+  static Eigen::Vector2d Com_A(const SolverData& data, Side stance,
+                               const Eigen::Isometry3d& X_G_A = Eigen::Isometry3d::Identity());
+
+  // The x-y rows of the CoM Jacobian rooted at the stance foot, in G's axes (legs and arms; the
+  // head's and, without use_arms, the arms' columns zero).
+  Eigen::Matrix<double, 2, kNumCoords> ComJacobian(const SolverData& data, Side stance,
+                                                   const Eigen::Matrix3d& R_G_A) const;
+
+  // Coordinate rates (23 × 1) [rad/s] toward Target_A, the target and the CoM in G. `J1`
+  // (6 × 23) may be null.
   CoordVector Rates(const SolverData& data, Side stance, const ComShiftFeature& feature,
-                    const Eigen::Matrix<double, 6, kNumCoords>* J1) const;
+                    const Eigen::Matrix<double, 6, kNumCoords>* J1,
+                    const Eigen::Isometry3d& X_G_A = Eigen::Isometry3d::Identity()) const;
 
  private:
   const RobotModel* model_;

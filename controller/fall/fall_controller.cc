@@ -124,6 +124,9 @@ struct FallController::Impl {
     const double gain = params.shaping_com_shift ? params.planner.shaping_com_gain : 0.0;
     const double ground_z = params.predictor.ground_z_m;
     for (Side stance : {Side::kLeft, Side::kRight}) {
+      // The ankle frame's x-y, not Act's gravity-aligned G: with G here the prediction missed
+      // more (avoidance 200 cases seed 1: shaping |pred − meas| median 25.4° vs 22.2°; e4 toward
+      // 0° ideal predicted 71° for a measured 61°, in A 58°).
       const Eigen::Isometry3d& X_W_A = state.X_W_foot[Index(stance)];
       const Eigen::Vector2d c_A = (X_W_A.inverse() * state.p_W_com).head<2>();
       auto Shift = [&](const Eigen::Vector2d* polygon_W, int n) {
@@ -219,11 +222,20 @@ struct FallController::Impl {
         sole[i] = state.sole_corners_W[Index(shaping_stance)][i].head<2>();
       const bool swings = plan.action != SupportAction::kNone;
       com_shift_active = swings || plan.support_polygon_size > 0;
+      // Without a swing the target is in the gravity-aligned frame G at the stance ankle (yaw
+      // only), not the ankle frame's x-y: e4's right foot already rolls over its outer edge at
+      // the trigger (e4 toward 0° / 45°: 63° / 75° -> 61° / 72° ideal, 67° / 71° -> 52° / 52°
+      // nao_hardware). With a swing it stays in the stance ankle frame, moving with the foot: in
+      // G the lifted foot of e3 came down to 63 mm (PaperActuator test: > 65 mm).
+      shift_in_ground = !swings;
+      X_W_shift = shift_in_ground
+                      ? ComShiftTask::GroundFrame_W(state.X_W_foot[Index(shaping_stance)])
+                      : state.X_W_foot[Index(shaping_stance)];
       if (com_shift_active) {
         com_shift_feature =
             com_shift.Feature_A(swings ? sole.data() : plan.support_polygon_W.data(),
-                                swings ? 4 : plan.support_polygon_size, *shaping_azimuth,
-                                state.X_W_foot[Index(shaping_stance)], params.predictor.ground_z_m);
+                                swings ? 4 : plan.support_polygon_size, *shaping_azimuth, X_W_shift,
+                                params.predictor.ground_z_m);
       }
     }
     status.shaping_used = shaping_azimuth.has_value();
@@ -255,7 +267,13 @@ struct FallController::Impl {
         J1.leftCols<kNumLegCoords>() =
             ComputeStepAndBodyJacobian(*model, data, shaping_stance).topRows<6>();
       }
-      CoordVector rates = com_shift.Rates(data, shaping_stance, com_shift_feature, &J1);
+      // A in G from the measured stance foot now (the foot's tilt, and the ankle's motion as it
+      // rolls about the edge, which stays where it is on the floor).
+      const Eigen::Isometry3d X_G_A =
+          shift_in_ground
+              ? Eigen::Isometry3d(X_W_shift.inverse() * state.X_W_foot[Index(shaping_stance)])
+              : Eigen::Isometry3d::Identity();
+      CoordVector rates = com_shift.Rates(data, shaping_stance, com_shift_feature, &J1, X_G_A);
       CoordVector coords = CoordsFromJoints(*model, q);
       const CoordVector used = (coords - CoordsFromJoints(*model, q_cmd)) / dt_s;
       rates *= InertiaShaper::SpeedScale(*model, rates, used);
@@ -316,6 +334,8 @@ struct FallController::Impl {
   ComShiftTask com_shift;
   Side shaping_stance = Side::kLeft;
   ComShiftFeature com_shift_feature;
+  Eigen::Isometry3d X_W_shift = Eigen::Isometry3d::Identity();  // the target's frame
+  bool shift_in_ground = true;    // the shift's target in G (else in the stance ankle frame)
   bool com_shift_active = false;  // a polygon to shift toward (else the inertia task alone)
   Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
   double last_time_s = 0.0;

@@ -137,10 +137,11 @@ TEST(PaperActuator, SingleSupportShapingFallsWherePredicted) {
 }
 
 // (4) Single support on the left foot, pushed from the left: falls right (90° ± 20°) without
-// shaping; shaping toward 0° bends it toward forward by ≥ 20° (measured 37.5° in ideal, 28.7° on
-// nao_hardware: 62.9° / 67.2°; before the CoM shift 17° / 14°; the aim of 20° from 0° is not
-// met: at the trigger the robot already rolls over the right sole's outer edge,
-// docs/controller.md).
+// shaping; shaping toward 0° bends it toward forward by ≥ 35° (measured 39.1° in ideal, 44.3° on
+// nao_hardware: 61.3° / 51.6°, with the CoM shift's target in the gravity-aligned frame at the
+// ankle; in the tilted ankle frame's x-y 37.5° / 28.7°; before the CoM shift 17° / 14°; the aim
+// of 20° from 0° is not met: at the trigger the robot already rolls over the right sole's outer
+// edge, docs/controller.md).
 TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
   for (const char* profile : kProfiles) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
@@ -150,15 +151,16 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
     shaped.controller.inertia_shaping = true;
     shaped.controller.target_heading_deg = 0.0;
     const double to0 = Heading(RunScenario(shaped, std::string("act_e4_shaping0_") + profile));
-    EXPECT_LT(to0, none - 20.0) << profile;
+    EXPECT_LT(to0, none - 35.0) << profile;
     EXPECT_GT(to0, 0.0) << profile;  // still on the right: the bend, not a flip
   }
 }
 
 // (4) Single support, shaping toward 45°: the CoM shift moves the CoM toward the right sole's
-// front-outer corner and the fall turns ≥ 18° toward the diagonal from the unshaped fall
-// (measured 25.8° ideal, 24.9° nao_hardware: 74.6° / 71.0°; before the CoM shift 11.5° / 12.0°;
-// the aim 45° ± 20° is not met, docs/controller.md).
+// front-outer corner and the fall turns ≥ 27° toward the diagonal from the unshaped fall
+// (measured 28.7° ideal, 43.6° nao_hardware: 71.7° / 52.3°, the target in the gravity-aligned
+// frame at the ankle; in the tilted ankle frame's x-y 25.8° / 24.9°; before the CoM shift 11.5° /
+// 12.0°). The aim 45° ± 20° is met on nao_hardware, not in ideal (docs/controller.md).
 TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
   for (const char* profile : kProfiles) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
@@ -167,23 +169,27 @@ TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
     r.controller.inertia_shaping = true;
     r.controller.target_heading_deg = 45.0;
     const double h = Heading(RunScenario(r, std::string("act_e4_shaping45_") + profile));
-    EXPECT_LT(h, none - 18.0) << profile;
+    EXPECT_LT(h, none - 27.0) << profile;
     EXPECT_GT(h, 20.0) << profile;
+    if (std::string(profile) == "nao_hardware") {
+      EXPECT_NEAR(h, 45.0, 20.0) << profile;
+    }
   }
 }
 
 // (3) Shaping alone toward 45° under the forward push (paper Fig. 8 e–f: a diagonal fall): the
 // CoM shift toward the right sole's outer toe corner, the feet held in the stance ankle frame,
-// turns it within 25° of 45° in both profiles (measured 32.3° ideal, 41.6° nao_hardware; before
-// the CoM shift 51.2° / −4.5°, and 16.4° / −0.1° while the feet were held in the torso axes and
-// slid).
+// turns it within 10° of 45° in both profiles (measured 44.9° ideal, 49.6° nao_hardware with the
+// target in the gravity-aligned frame at the ankle; 32.3° / 41.6° in the ankle frame's x-y;
+// before the CoM shift 51.2° / −4.5°, and 16.4° / −0.1° while the feet were held in the torso
+// axes and slid).
 TEST(PaperActuator, ShapingAloneTurnsAForwardFallDiagonal) {
   for (const char* profile : kProfiles) {
     TrialRequest r = Standing(profile, SupportAction::kNone);
     r.controller.inertia_shaping = true;
     r.controller.target_heading_deg = 45.0;
     const double h = Heading(RunScenario(r, std::string("act_e3_shaping45_") + profile));
-    EXPECT_NEAR(h, 45.0, 25.0) << profile;
+    EXPECT_NEAR(h, 45.0, 10.0) << profile;
   }
 }
 

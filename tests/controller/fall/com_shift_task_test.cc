@@ -106,5 +106,69 @@ TEST(ComShiftTask, RatesMoveTheComToTheTargetWithTheFeetHeld) {
   EXPECT_LT((X_L_R1.translation() - X_L_R0.translation()).norm(), 0.005);  // feet held
 }
 
+// A stance foot rolled 5° over its outer edge (e4 at the trigger): the ankle frame's x-y is not
+// the floor's. G (GroundFrame_W) is z-up with the foot's yaw at the ankle; the CoM in G is the
+// world CoM's horizontal offset from the ankle, a few centimetres from its ankle-frame x-y.
+TEST(ComShiftTask, TheGroundFrameIsGravityAlignedWithTheFootsYaw) {
+  auto load = RobotModel::Load(testing::kNaoModelPath);
+  ASSERT_TRUE(load);
+  const RobotModel& m = *load.model;
+  SolverData data(m);
+  UpdateKinematics(m, data, m.StandJoints_rad(), KinematicsDetail::kFramesAndCom);
+  const double yaw_rad = 30.0 / kDegPerRad, roll_rad = 5.0 / kDegPerRad;
+  Eigen::Isometry3d X_W_A = Eigen::Isometry3d::Identity();
+  X_W_A.translate(Eigen::Vector3d(0.1, 0.2, 0.05));
+  X_W_A.rotate(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  X_W_A.rotate(Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()));
+  const Eigen::Isometry3d X_W_G = ComShiftTask::GroundFrame_W(X_W_A);
+  EXPECT_LT((X_W_G.linear().col(2) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_LT(
+      (X_W_G.linear().col(0) - Eigen::Vector3d(std::cos(yaw_rad), std::sin(yaw_rad), 0.0)).norm(),
+      1e-12);
+  EXPECT_LT((X_W_G.translation() - X_W_A.translation()).norm(), 1e-12);
+  const Eigen::Isometry3d X_G_A = X_W_G.inverse() * X_W_A;
+  const Eigen::Vector3d c_A = FootPose_T(data, Side::kLeft).inverse() * Com_T(data);
+  const Eigen::Vector3d p_W_com = X_W_A * c_A;
+  const Eigen::Vector2d c_G = ComShiftTask::Com_A(data, Side::kLeft, X_G_A);
+  const Eigen::Vector2d expected_G =
+      (X_W_G.linear().transpose() * (p_W_com - X_W_A.translation())).head<2>();
+  EXPECT_LT((c_G - expected_G).norm(), 1e-12);
+  // The ankle frame's x-y is off by ≈ c_z sin 5° (the CoM ≈ 0.26 m above the ankle).
+  EXPECT_GT((c_G - ComShiftTask::Com_A(data, Side::kLeft)).norm(), 0.015);
+}
+
+// With the stance foot rolled 5° (X_G_A), the rates move the CoM to a target in G.
+TEST(ComShiftTask, RatesReachATargetInTheGroundFrameWithTheFootTilted) {
+  auto load = RobotModel::Load(testing::kNaoModelPath);
+  ASSERT_TRUE(load);
+  const RobotModel& m = *load.model;
+  ComShiftTask task(m);
+  SolverData data(m);
+  JointVector q = m.StandJoints_rad();
+  Eigen::Isometry3d X_G_A = Eigen::Isometry3d::Identity();
+  X_G_A.rotate(Eigen::AngleAxisd(-5.0 / kDegPerRad, Eigen::Vector3d::UnitX()));
+  UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+  const Eigen::Vector2d c0 = ComShiftTask::Com_A(data, Side::kLeft, X_G_A);
+  ComShiftFeature feature;
+  const SoleRectangle& sole = m.Sole(Side::kLeft);
+  feature.a_A = sole.corners_A[3].head<2>();
+  feature.b_A = sole.corners_A[0].head<2>();
+  feature.f_A = Eigen::Vector2d::UnitX();
+  const Eigen::Vector2d target = task.Target_A(feature, c0);
+  ASSERT_GT((target - c0).norm(), 0.05);
+  for (int i = 0; i < 300; ++i) {
+    UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+    Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
+    J1.leftCols<kNumLegCoords>() = ComputeStepAndBodyJacobian(m, data, Side::kLeft).topRows<6>();
+    CoordVector coords = CoordsFromJoints(m, q);
+    coords += 0.002 * task.Rates(data, Side::kLeft, feature, &J1, X_G_A);
+    JointsFromCoords(m, coords, q);
+  }
+  UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+  const Eigen::Vector2d c1 = ComShiftTask::Com_A(data, Side::kLeft, X_G_A);
+  EXPECT_LT((c1 - target).norm(), 0.25 * (c0 - target).norm())
+      << "c0 " << c0.transpose() << " c1 " << c1.transpose() << " target " << target.transpose();
+}
+
 }  // namespace
 }  // namespace safefall
