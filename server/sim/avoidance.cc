@@ -161,7 +161,7 @@ AvoidanceCaseResult RunAvoidanceCase(Simulation& sim, const AvoidanceSpec& spec,
                                      : Eigen::Vector2d(pr.com_track.front().p_W_com.head<2>());
   // Objects the standing robot touches before its fall is detected are not in its fall path:
   // the trial ends at that touch with no trigger, every action is the same, and the case
-  // measures nothing (seed 1: 10 of 85 falls in the first 100 cases; an arm reaches ≈ 0.2 m from
+  // measures nothing (seed 1: 10 of 83 falls in the first 100 cases; an arm reaches ≈ 0.2 m from
   // the rest CoM). Such a layout is drawn again from the case's generator, up to
   // kMaxLayoutDraws times; layouts that were valid at the first draw are unchanged.
   constexpr int kMaxLayoutDraws = 8;
