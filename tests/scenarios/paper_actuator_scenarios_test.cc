@@ -41,6 +41,13 @@ TrialRequest SingleSupport(const std::string& profile, SupportAction action) {
   return RodTrial(profile, "single_support_left", 90.0, 0.6, action, 20.0);
 }
 
+// `r` with inertia shaping toward `target_deg`.
+TrialRequest ShapedToward(TrialRequest r, double target_deg) {
+  r.controller.inertia_shaping = true;
+  r.controller.target_heading_deg = target_deg;
+  return r;
+}
+
 double Heading(const TrialResult& r) {
   EXPECT_TRUE(r.fell);
   return r.fall_heading_deg.value_or(NAN);
@@ -79,9 +86,7 @@ TEST(PaperActuator, LiftingAFootFallsToTheLiftedSide) {
 // onto the floor (ankle at 52 mm, the fall bent to 34° by the two-foot support, not by shaping).
 TEST(PaperActuator, ShapingAfterALiftKeepsTheLiftedFootUp) {
   for (const char* profile : kProfiles) {
-    TrialRequest r = Standing(profile, SupportAction::kLiftRight);
-    r.controller.inertia_shaping = true;
-    r.controller.target_heading_deg = 0.0;
+    const TrialRequest r = ShapedToward(Standing(profile, SupportAction::kLiftRight), 0.0);
     const TrialResult result = RunScenario(r, std::string("act_e3_foot_up_") + profile);
     ASSERT_TRUE(result.fell) << profile;
     ASSERT_TRUE(result.trigger_time_s && result.fall_end_time_s) << profile;
@@ -107,9 +112,7 @@ TEST(PaperActuator, ShapingAfterALiftKeepsTheLiftedFootUp) {
 // 89.5°), predicted within 15° (measured 12.3° / 0.1°).
 TEST(PaperActuator, ShapingAfterALiftFallsForward) {
   for (const char* profile : kProfiles) {
-    TrialRequest r = Standing(profile, SupportAction::kLiftRight);
-    r.controller.inertia_shaping = true;
-    r.controller.target_heading_deg = 0.0;
+    const TrialRequest r = ShapedToward(Standing(profile, SupportAction::kLiftRight), 0.0);
     const TrialResult result = RunScenario(r, std::string("act_e3_forward_") + profile);
     const double h = Heading(result);
     EXPECT_LE(std::abs(h), 25.0) << profile;
@@ -125,9 +128,7 @@ TEST(PaperActuator, ShapingAfterALiftFallsForward) {
 // shaping moved the free leg at random: 17°, 3°, 20° off.
 TEST(PaperActuator, SingleSupportShapingFallsWherePredicted) {
   for (const double target : {0.0, 45.0, 90.0}) {
-    TrialRequest r = SingleSupport("ideal", SupportAction::kNone);
-    r.controller.inertia_shaping = true;
-    r.controller.target_heading_deg = target;
+    const TrialRequest r = ShapedToward(SingleSupport("ideal", SupportAction::kNone), target);
     const TrialResult result =
         RunScenario(r, "act_e4_predicted_" + std::to_string(static_cast<int>(target)));
     ASSERT_TRUE(result.fell) << target;
@@ -147,9 +148,7 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
                                             std::string("act_e4_none_") + profile));
     EXPECT_NEAR(none, 90.0, 20.0) << profile;
-    TrialRequest shaped = SingleSupport(profile, SupportAction::kNone);
-    shaped.controller.inertia_shaping = true;
-    shaped.controller.target_heading_deg = 0.0;
+    const TrialRequest shaped = ShapedToward(SingleSupport(profile, SupportAction::kNone), 0.0);
     const double to0 = Heading(RunScenario(shaped, std::string("act_e4_shaping0_") + profile));
     EXPECT_LT(to0, none - 35.0) << profile;
     EXPECT_GT(to0, 0.0) << profile;  // still on the right: the bend, not a flip
@@ -165,9 +164,7 @@ TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
   for (const char* profile : kProfiles) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
                                             std::string("act_e4_none45_") + profile));
-    TrialRequest r = SingleSupport(profile, SupportAction::kNone);
-    r.controller.inertia_shaping = true;
-    r.controller.target_heading_deg = 45.0;
+    const TrialRequest r = ShapedToward(SingleSupport(profile, SupportAction::kNone), 45.0);
     const double h = Heading(RunScenario(r, std::string("act_e4_shaping45_") + profile));
     EXPECT_LT(h, none - 27.0) << profile;
     EXPECT_GT(h, 20.0) << profile;
@@ -185,9 +182,7 @@ TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
 // axes and slid).
 TEST(PaperActuator, ShapingAloneTurnsAForwardFallDiagonal) {
   for (const char* profile : kProfiles) {
-    TrialRequest r = Standing(profile, SupportAction::kNone);
-    r.controller.inertia_shaping = true;
-    r.controller.target_heading_deg = 45.0;
+    const TrialRequest r = ShapedToward(Standing(profile, SupportAction::kNone), 45.0);
     const double h = Heading(RunScenario(r, std::string("act_e3_shaping45_") + profile));
     EXPECT_NEAR(h, 45.0, 10.0) << profile;
   }

@@ -23,6 +23,33 @@ std::array<Eigen::Vector2d, 4> Sole() {
           Eigen::Vector2d(-0.08, -0.045), Eigen::Vector2d(0.08, -0.045)};
 }
 
+// The left sole's toe edge in its ankle frame, as the controller names it at the trigger: a, b
+// the ends of the edge in increasing order across f_d = +x (right end first).
+ComShiftFeature LeftToeEdge(const RobotModel& m) {
+  ComShiftFeature feature;
+  const SoleRectangle& sole = m.Sole(Side::kLeft);
+  feature.a_A = sole.corners_A[3].head<2>();  // front-right
+  feature.b_A = sole.corners_A[0].head<2>();  // front-left
+  feature.f_A = Eigen::Vector2d::UnitX();
+  return feature;
+}
+
+// 300 steps of 2 ms of the task's rates on the left stance foot, the feet held in the left ankle
+// frame (the step task's Jacobian, as the controller does).
+void ShiftOnTheLeftFoot(const RobotModel& m, const ComShiftTask& task, SolverData& data,
+                        const ComShiftFeature& feature, const Eigen::Isometry3d& X_G_A,
+                        JointVector& q) {
+  for (int i = 0; i < 300; ++i) {
+    UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+    Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
+    J1.leftCols<kNumLegCoords>() = ComputeStepAndBodyJacobian(m, data, Side::kLeft).topRows<6>();
+    CoordVector coords = CoordsFromJoints(m, q);
+    coords += 0.002 * task.Rates(data, Side::kLeft, feature, &J1, X_G_A);
+    JointsFromCoords(m, coords, q);
+  }
+  UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+}
+
 TEST(ComShiftTask, TheExtremeFeatureIsTheToeEdgeForwardAndTheCornerDiagonally) {
   auto model = RobotModel::Load(testing::kNaoModelPath);
   ASSERT_TRUE(model);
@@ -78,26 +105,10 @@ TEST(ComShiftTask, RatesMoveTheComToTheTargetWithTheFeetHeld) {
   const Eigen::Isometry3d X_L_R0 =
       FootPose_T(data, Side::kLeft).inverse() * FootPose_T(data, Side::kRight);
   const Eigen::Vector2d c0 = ComShiftTask::Com_A(data, Side::kLeft);
-  // The toe edge of the left sole in its ankle frame, as the controller names it at the trigger.
-  ComShiftFeature feature;
-  const SoleRectangle& sole = m.Sole(Side::kLeft);
-  // a, b: the ends of the edge in increasing order across f_d = +x (right end first).
-  feature.a_A = sole.corners_A[3].head<2>();  // front-right
-  feature.b_A = sole.corners_A[0].head<2>();  // front-left
-  feature.f_A = Eigen::Vector2d::UnitX();
+  const ComShiftFeature feature = LeftToeEdge(m);
   const Eigen::Vector2d target = task.Target_A(feature, c0);
   ASSERT_GT((target - c0).norm(), 0.05);  // a real shift: forward and onto the left foot
-  const double dt = 0.002;
-  for (int i = 0; i < 300; ++i) {
-    UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
-    Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
-    J1.leftCols<kNumLegCoords>() = ComputeStepAndBodyJacobian(m, data, Side::kLeft).topRows<6>();
-    const CoordVector rates = task.Rates(data, Side::kLeft, feature, &J1);
-    CoordVector coords = CoordsFromJoints(m, q);
-    coords += dt * rates;
-    JointsFromCoords(m, coords, q);
-  }
-  UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+  ShiftOnTheLeftFoot(m, task, data, feature, Eigen::Isometry3d::Identity(), q);
   const Eigen::Vector2d c1 = ComShiftTask::Com_A(data, Side::kLeft);
   EXPECT_LT((c1 - target).norm(), 0.25 * (c0 - target).norm())
       << "c0 " << c0.transpose() << " c1 " << c1.transpose() << " target " << target.transpose();
@@ -149,22 +160,10 @@ TEST(ComShiftTask, RatesReachATargetInTheGroundFrameWithTheFootTilted) {
   X_G_A.rotate(Eigen::AngleAxisd(-5.0 / kDegPerRad, Eigen::Vector3d::UnitX()));
   UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
   const Eigen::Vector2d c0 = ComShiftTask::Com_A(data, Side::kLeft, X_G_A);
-  ComShiftFeature feature;
-  const SoleRectangle& sole = m.Sole(Side::kLeft);
-  feature.a_A = sole.corners_A[3].head<2>();
-  feature.b_A = sole.corners_A[0].head<2>();
-  feature.f_A = Eigen::Vector2d::UnitX();
+  const ComShiftFeature feature = LeftToeEdge(m);
   const Eigen::Vector2d target = task.Target_A(feature, c0);
   ASSERT_GT((target - c0).norm(), 0.05);
-  for (int i = 0; i < 300; ++i) {
-    UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
-    Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
-    J1.leftCols<kNumLegCoords>() = ComputeStepAndBodyJacobian(m, data, Side::kLeft).topRows<6>();
-    CoordVector coords = CoordsFromJoints(m, q);
-    coords += 0.002 * task.Rates(data, Side::kLeft, feature, &J1, X_G_A);
-    JointsFromCoords(m, coords, q);
-  }
-  UpdateKinematics(m, data, q, KinematicsDetail::kFramesAndCom);
+  ShiftOnTheLeftFoot(m, task, data, feature, X_G_A, q);
   const Eigen::Vector2d c1 = ComShiftTask::Com_A(data, Side::kLeft, X_G_A);
   EXPECT_LT((c1 - target).norm(), 0.25 * (c0 - target).norm())
       << "c0 " << c0.transpose() << " c1 " << c1.transpose() << " target " << target.transpose();
