@@ -19,6 +19,7 @@
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
 #include "controller/solver/solver_data.h"
+#include "controller/solver/support_polygon.h"
 
 namespace safefall {
 
@@ -141,8 +142,7 @@ struct FallController::Impl {
         return (gain * dp).eval();
       };
       e.dp_W_com[Index(stance)] = Shift(state.support_polygon_W.data(), state.support_polygon_size);
-      std::array<Eigen::Vector2d, 4> sole;
-      for (int i = 0; i < 4; ++i) sole[i] = state.sole_corners_W[Index(stance)][i].head<2>();
+      const std::array<Eigen::Vector2d, 4> sole = CornersXY(state.sole_corners_W[Index(stance)]);
       e.dp_W_com_swing[Index(stance)] = Shift(sole.data(), 4);
     }
     const Eigen::Matrix3d I_W = RotateInertia(R_W_T, CentroidalInertia_T(data));
@@ -214,12 +214,12 @@ struct FallController::Impl {
       // The CoM shift's target, in the stance ankle frame (ComShiftTask): the extreme point
       // along f_d of the polygon the prediction shifted the CoM on (PredictShaping) — the
       // stance sole for a lift or a step (a step's polygon with the landed foot is 10–20 cm
-      // wider: shifting toward it while the foot swings tipped the robot over the stance sole
-      // before the landing), else the action's polygon.
+      // wider, a target the prediction does not model; aiming at the stance sole took shaped
+      // steps' |pred − meas| median from 22.7° to 19.9°, avoidance sweep, 200 cases), else the
+      // action's polygon.
       shaping_stance = plan.action != SupportAction::kNone ? OtherSide(plan.swing) : StanceSide();
-      std::array<Eigen::Vector2d, 4> sole;
-      for (int i = 0; i < 4; ++i)
-        sole[i] = state.sole_corners_W[Index(shaping_stance)][i].head<2>();
+      const std::array<Eigen::Vector2d, 4> sole =
+          CornersXY(state.sole_corners_W[Index(shaping_stance)]);
       const bool swings = plan.action != SupportAction::kNone;
       com_shift_active = swings || plan.support_polygon_size > 0;
       // Without a swing the target is in the gravity-aligned frame G at the stance ankle (yaw

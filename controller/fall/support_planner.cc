@@ -78,10 +78,6 @@ double QuadCircleDistance(const std::array<Eigen::Vector2d, 4>& q, const Eigen::
   return inside ? 0.0 : best;
 }
 
-std::array<Eigen::Vector2d, 4> XY(const std::array<Eigen::Vector3d, 4>& c) {
-  return {c[0].head<2>(), c[1].head<2>(), c[2].head<2>(), c[3].head<2>()};
-}
-
 void StorePolygon(const SupportPolygon& poly, SupportPlan& plan) {
   plan.support_polygon_size = std::min<int>(poly.size(), plan.support_polygon_W.size());
   for (int i = 0; i < plan.support_polygon_size; ++i) plan.support_polygon_W[i] = poly.vertex(i);
@@ -254,7 +250,7 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
   if (!CarriesLoad(s, OtherSide(swing), predictor_->config().ground_z_m))
     return PlanNone(in, shaping);
   SupportPolygon stance;
-  const auto corners = XY(s.sole_corners_W[Index(OtherSide(swing))]);
+  const auto corners = CornersXY(s.sole_corners_W[Index(OtherSide(swing))]);
   (void)stance.SetConvexHull(corners);
   SupportPlan plan;
   plan.action = swing == Side::kLeft ? SupportAction::kLiftLeft : SupportAction::kLiftRight;
@@ -280,7 +276,7 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
   const Side stance_side = OtherSide(swing);
   if (!CarriesLoad(s, stance_side, predictor_->config().ground_z_m)) return PlanNone(in, shaping);
   shaping = shaping && in.shaping.valid;
-  const auto stance_xy = XY(s.sole_corners_W[Index(stance_side)]);
+  const auto stance_xy = CornersXY(s.sole_corners_W[Index(stance_side)]);
   SupportPolygon stance;
   (void)stance.SetConvexHull(stance_xy);
   const Eigen::Isometry3d& X_W_stance = s.X_W_foot[Index(stance_side)];

@@ -17,6 +17,11 @@
 
 namespace safefall {
 
+// The x-y of a sole's four corners (RobotState::sole_corners_W), the points a polygon is built on.
+inline std::array<Eigen::Vector2d, 4> CornersXY(const std::array<Eigen::Vector3d, 4>& c) {
+  return {c[0].head<2>(), c[1].head<2>(), c[2].head<2>(), c[3].head<2>()};
+}
+
 // Where the robot tips (paper §II-A, Fig. 2): the boundary point hit by the ray from P (the CoP
 // or the centroid) toward the reference point Q (the capture point), or in a given direction.
 struct LeadingBoundary {
