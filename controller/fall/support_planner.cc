@@ -191,6 +191,18 @@ void SupportPlanner::Finish(SupportPlan& plan, const PlannerInput& in) const {
   if (!plan.trusted) plan.score -= 1e3;  // only when nothing trusted is possible
 }
 
+void SupportPlanner::WidenToTwin(SupportPlan& shaped, const SupportPlan& twin,
+                                 const PlannerInput& in) const {
+  if (in.target_heading_deg || !in.objects || in.objects->empty()) return;
+  const double arc =
+      std::remainder(shaped.prediction.heading_deg - twin.prediction.heading_deg, 360.0);
+  const double center = twin.prediction.heading_deg + 0.5 * arc;
+  const double u = Uncertainty_deg(shaped.action, false) + 0.5 * std::abs(arc);
+  shaped.clearance_m = RobustClearance_m(center, u, in);
+  shaped.score = shaped.clearance_m - Cost_m(shaped.action, true);
+  if (!shaped.trusted) shaped.score -= 1e3;
+}
+
 FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPredictorInput& p,
                                           Side stance, bool shaping, bool with_swing) const {
   if (!shaping || !in.shaping.valid) return p;
@@ -508,6 +520,7 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
   std::array<SupportPlan, kMaxPlanCandidates> cands;  // every valid candidate (fallback rule)
   int n_cands = 0;
   std::array<SupportPlan, 2> unshaped_step{};  // per swing side: seeds the shaped step's search
+  std::array<SupportPlan, 5> unshaped_of{};    // per action: a shaped candidate's twin
   for (int sh = 0; sh < 2; ++sh) {
     const bool shaping = sh == 1;
     if (shaping && !in.shaping.valid) continue;
@@ -536,6 +549,9 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
           break;
       }
       const bool valid = c.action == a;
+      SupportPlan& twin = unshaped_of[static_cast<int>(a) % 5];
+      if (!shaping) twin = c;
+      if (valid && shaping && twin.action == a) WidenToTwin(c, twin, in);
       if (valid && n_cands < static_cast<int>(cands.size())) cands[n_cands++] = c;
       if (summaries && n < kMaxCandidateSummaries) {
         CandidateSummary& cs = (*summaries)[n++];

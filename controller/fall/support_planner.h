@@ -24,7 +24,8 @@
 // shaping (ShapingEffect, predicted by the controller). With target_heading_deg: the smallest
 // |predicted − target|. With objects: the largest robust clearance [m] — the clearance of the
 // fallen body (a segment of body_length_m, half width body_half_width_m) from every object,
-// weighted, at the worst heading within the candidate's prediction uncertainty — minus a small
+// weighted, at the worst heading within the candidate's prediction uncertainty (a shaped
+// candidate: over the arc from its unshaped twin's heading to its own, WidenToTwin) — minus a small
 // cost per lift / step / shaping (ties go to the simpler action). When no candidate's robust
 // clearance is ≥ 0 (nothing is predicted to avoid every object): the largest nominal clearance
 // (at the predicted heading itself, i.e. the smallest predicted weighted overlap), ties within
@@ -212,6 +213,9 @@ class SupportPlanner {
   double Uncertainty_deg(SupportAction a, bool shaping) const;
   double Cost_m(SupportAction a, bool shaping) const;
   void Finish(SupportPlan& plan, const PlannerInput& in) const;
+  // A shaped candidate's robust clearance over the arc from its unshaped twin's heading to its
+  // own (the shaping may do anything from nothing to all it is predicted to do), ± uncertainty.
+  void WidenToTwin(SupportPlan& shaped, const SupportPlan& twin, const PlannerInput& in) const;
 
   static FallPredictorConfig SearchConfig(FallPredictorConfig c, int factor) {
     c.step_s *= std::max(factor, 1);

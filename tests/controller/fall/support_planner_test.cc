@@ -91,6 +91,43 @@ TEST(SupportPlanner, AutoPublishesEveryCandidateAndChoosesTheBestScore) {
   EXPECT_FALSE(st.no_safe_action);
 }
 
+// A shaped candidate is never counted safer than its unshaped twin: the shaping may do anything
+// from nothing to all that is predicted (measured over the avoidance benchmark, seed 1, 200
+// cases: shaped candidates bent the fall 0.31× their predicted bend, median; a quarter not at
+// all), so its robust clearance covers the arc from the twin's heading to its own.
+TEST(SupportPlanner, AShapedCandidateIsNeverSaferThanItsUnshapedTwin) {
+  SensorFrame s;
+  GroundTruth t;
+  FallControllerConfig config;
+  config.support_action = SupportAction::kAuto;
+  auto probe = testing::StandingController(s, t, config);
+  ASSERT_TRUE(probe);
+  TiltUntilTrigger(*probe, s, t);
+  ASSERT_TRUE(probe->status().default_heading_deg);
+  const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe->status().default_heading_deg);
+  auto c = testing::StandingController(s, t, config);
+  ASSERT_TRUE(c);
+  c->SetObjects({{0.35 * d + c->state().p_W_com.head<2>(), 0.08, 1.0}});
+  TiltUntilTrigger(*c, s, t);
+  const FallStatus& st = c->status();
+  ASSERT_EQ(st.candidate_count, kMaxPlanCandidates);
+  int pairs = 0, bent = 0;
+  for (int i = 0; i < st.candidate_count; ++i) {
+    const PlanCandidate& shaped = st.candidates[i];
+    if (!shaped.shaping) continue;
+    for (int j = 0; j < st.candidate_count; ++j) {
+      const PlanCandidate& twin = st.candidates[j];
+      if (twin.shaping || twin.action != shaped.action) continue;
+      ++pairs;
+      EXPECT_LE(shaped.clearance_m, twin.clearance_m + 1e-12) << SupportActionName(shaped.action);
+      if (HeadingDistanceDeg(shaped.predicted_heading_deg, twin.predicted_heading_deg) > 10.0)
+        ++bent;
+    }
+  }
+  EXPECT_EQ(pairs, kMaxPlanCandidates / 2);
+  EXPECT_GT(bent, 0);  // the shaping is predicted to bend some candidates (else nothing is tested)
+}
+
 TEST(SupportPlanner, StepsNeverLandOnAnObject) {
   FallControllerConfig config;
   config.support_action = SupportAction::kStepRight;
