@@ -276,7 +276,22 @@ struct FallController::Impl {
       CoordVector rates = com_shift.Rates(data, shaping_stance, com_shift_feature, &J1, X_G_A);
       CoordVector coords = CoordsFromJoints(*model, q);
       const CoordVector used = (coords - CoordsFromJoints(*model, q_cmd)) / dt_s;
-      rates *= InertiaShaper::SpeedScale(*model, rates, used);
+      const double scale = InertiaShaper::SpeedScale(*model, rates, used);
+      {
+        probe.active = true;
+        probe.stance = shaping_stance;
+        probe.X_W_frame = X_W_shift;
+        probe.feature = com_shift_feature;
+        probe.com_cmd = ComShiftTask::Com_A(data, shaping_stance, X_G_A);
+        probe.target = com_shift.Target_A(com_shift_feature, probe.com_cmd);
+        Eigen::Vector2d v = com_shift.config().gain_1_s * (probe.target - probe.com_cmd);
+        if (v.norm() > com_shift.config().max_speed_m_s)
+          v *= com_shift.config().max_speed_m_s / v.norm();
+        probe.v_d = v;
+        probe.v_achieved = com_shift.ComJacobian(data, shaping_stance, X_G_A.linear()) * rates;
+        probe.shift_scale = scale;
+      }
+      rates *= scale;
       coords += rates * dt_s;
       JointsFromCoords(*model, coords, q);
     }
@@ -298,7 +313,8 @@ struct FallController::Impl {
       CoordVector coords = CoordsFromJoints(*model, q);
       // The swing task goes first: shaping gets the joint speed it leaves, as a whole.
       const CoordVector swing_rates = (coords - CoordsFromJoints(*model, q_cmd)) / dt_s;
-      rates *= InertiaShaper::SpeedScale(*model, rates, swing_rates);
+      probe.inertia_scale = InertiaShaper::SpeedScale(*model, rates, swing_rates);
+      rates *= probe.inertia_scale;
       coords += rates * dt_s;
       JointsFromCoords(*model, coords, q);
     }
@@ -310,6 +326,7 @@ struct FallController::Impl {
     ApplyCoupling(*model, q);
     ClampToLimits(*model, q);
     q_cmd = q;
+    probe.q_cmd_rad = q;
   }
 
   std::shared_ptr<const RobotModel> model;
@@ -326,6 +343,7 @@ struct FallController::Impl {
   JointVector q_hold_rad{};
   JointVector q_cmd{};
   FallStatus status;
+  ShapingProbe probe;
   RobotState state;
   SupportPlan plan;
   std::optional<double> shaping_azimuth;
@@ -391,6 +409,7 @@ void FallController::Reset(const SensorFrame& sensors, const GroundTruth* truth,
   s.status = FallStatus{};
   s.plan = SupportPlan{};
   s.shaping_azimuth.reset();
+  s.probe = ShapingProbe{};
   s.swing.Stop();
   s.detector.Reset();
   s.estimator->Reset(sensors, truth, s.state);
@@ -456,5 +475,6 @@ void FallController::Update(const SensorFrame& sensors, const GroundTruth* truth
 
 const FallStatus& FallController::status() const { return impl_->status; }
 const RobotState& FallController::state() const { return impl_->state; }
+const ShapingProbe& FallController::shaping_probe() const { return impl_->probe; }
 
 }  // namespace safefall

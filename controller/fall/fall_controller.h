@@ -47,6 +47,25 @@ struct FallControllerParams {
   double rest_com_speed_m_s = 0.03;  // CoM slower than this while balancing: "at rest"
 };
 
+// What the CoM shift did on the last acting tick (diagnostics: bench/shaping_probe.cc, the
+// measurement of docs/controller.md *What limits single-support shaping*). Frame G/A as in
+// ComShiftTask; all zero before shaping acts.
+struct ShapingProbe {
+  bool active = false;
+  Side stance = Side::kLeft;
+  Eigen::Isometry3d X_W_frame = Eigen::Isometry3d::Identity();  // the target frame at the trigger
+  ComShiftFeature feature;                            // in the target frame (G, or A with a swing)
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();   // the shift's target, same frame
+  Eigen::Vector2d com_cmd = Eigen::Vector2d::Zero();  // the CoM at the commanded angles, same
+  Eigen::Vector2d v_d = Eigen::Vector2d::Zero();      // asked CoM velocity (after the cap) [m/s]
+  double shift_scale = 1.0;                           // SpeedScale applied to the shift's rates
+  double inertia_scale = 1.0;  // SpeedScale applied to the inertia task's rates
+  // The shift's rates before scaling, as the CoM velocity they give (J_c q̇) [m/s]: the IK's
+  // residual is |v_d − achieved|.
+  Eigen::Vector2d v_achieved = Eigen::Vector2d::Zero();
+  JointVector q_cmd_rad{};  // the command after the speed limits and ranges
+};
+
 class FallController {
  public:
   // Builds the robot model from the MJCF (models/nao/nao.xml) and the estimator `kind` on it.
@@ -72,6 +91,7 @@ class FallController {
 
   const FallStatus& status() const;
   const RobotState& state() const;
+  const ShapingProbe& shaping_probe() const;
 
   struct Impl;
 

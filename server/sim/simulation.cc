@@ -270,6 +270,9 @@ void Simulation::FillSnapshot(Snapshot& out) const {
       {"push_rod", Eigen::Vector3d(d->xpos + 3 * rod), Eigen::Vector4d(d->xquat + 4 * rod)});
 }
 
+FallController& Simulation::controller() { return *impl_->controller; }
+const MujocoWorld& Simulation::world() const { return *impl_->world; }
+
 ModelDescription Simulation::DescribeModel() const { return DescribeScene(*impl_->scene); }
 
 }  // namespace safefall

@@ -18,6 +18,9 @@
 
 namespace safefall {
 
+class FallController;
+class MujocoWorld;
+
 struct SimulationOptions {
   std::string model_dir = DefaultModelDir();  // holds scene.xml + nao.xml
   Profile profile;
@@ -74,6 +77,11 @@ class Simulation {
 
   // Scene description for the viewer (docs/api.md GET /api/v1/model).
   ModelDescription DescribeModel() const;
+
+  // Diagnostics (bench/shaping_probe.cc): the controller (its params may be set between trials)
+  // and the world (mjData: actuator forces).
+  FallController& controller();
+  const MujocoWorld& world() const;
 
   struct Impl;
 

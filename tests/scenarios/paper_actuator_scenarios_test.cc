@@ -8,7 +8,13 @@
 
 #include <cmath>
 
+#include "controller/fall/fall_controller.h"
+#include "controller/fall/pivot_bound.h"
 #include "controller/heading.h"
+#include "controller/solver/inertia.h"
+#include "controller/solver/kinematics.h"
+#include "controller/solver/solver_data.h"
+#include "server/sim/mujoco_world.h"
 #include "tests/scenarios/scenario_util.h"
 
 namespace safefall {
@@ -153,6 +159,59 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
     EXPECT_LT(to0, none - 35.0) << profile;
     EXPECT_GT(to0, 0.0) << profile;  // still on the right: the bend, not a flip
   }
+}
+
+// (4) What limits single-support shaping toward 0° (docs/controller.md *What limits
+// single-support shaping*, bench/shaping_probe): at the trigger the robot already stands on the
+// right foot that caught it, its lateral capture point beyond that sole's outer edge (measured
+// 3.1 cm ideal), and the controller's own rigid-body model, with any corner of that sole held as
+// the pivot for the whole fall and the CoM moved 8 cm forward at once, falls ≥ 46° from forward
+// (measured 46.5° about the heel-outer corner; 60.4° without the shift): no CoP on that sole
+// brings the fall within the aim's 20° of 0°. Bounds: 1.5 cm (half the measured excess), 35°.
+TEST(PaperActuator, SingleSupportTriggerStateBoundsTheShapedFallAwayFromForward) {
+  const TrialRequest r = ShapedToward(SingleSupport("ideal", SupportAction::kNone), 0.0);
+  SimulationOptions options;
+  options.profile = r.profile;
+  options.controller = r.controller;
+  std::string message;
+  auto sim = Simulation::Create(options, &message);
+  ASSERT_TRUE(sim) << message;
+  ApiError error;
+  ASSERT_TRUE(sim->Reset(r.pose, r.seed, &error)) << error.message;
+  sim->SetTrialMaxTime(r.max_time_s);
+  while (sim->time_s() + 1e-9 < r.push_delay_s) ASSERT_TRUE(sim->StepControl());
+  const Eigen::Vector3d p_W_rest = sim->world().RobotCom();
+  ASSERT_GT(sim->Push(r.push, &error), 0) << error.message;
+  const FallController& c = sim->controller();
+  for (int i = 0; i < 2000 && !c.shaping_probe().active; ++i) ASSERT_TRUE(sim->StepControl());
+  ASSERT_TRUE(c.shaping_probe().active);
+  EXPECT_EQ(c.shaping_probe().stance, Side::kRight);
+  const RobotState& st = c.state();
+  const double omega = std::sqrt(9.81 / st.p_W_com.z());
+  const double xi_y = st.p_W_com.y() + st.v_W_com.y() / omega;
+  double outer_y = 1e9;
+  for (const Eigen::Vector3d& k : st.sole_corners_W[Index(Side::kRight)])
+    outer_y = std::min(outer_y, k.y());
+  EXPECT_LT(xi_y, outer_y - 0.015);
+  SolverData data(*c.model());
+  EnsureKinematics(*c.model(), data, st.q_rad, KinematicsDetail::kFull);
+  FallPredictorInput in;
+  in.p_W_com = st.p_W_com;
+  in.v_W_com = st.v_W_com;
+  in.I_W_com = RotateInertia(st.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
+  in.mass_kg = st.total_mass_kg;
+  in.p_W_origin = p_W_rest.head<2>();
+  in.fallen_com_height_m = c.params().fallen_com_height_fraction * p_W_rest.z();
+  const FallPredictor predictor(c.params().predictor);
+  double best = 1e9;
+  for (const Eigen::Vector3d& k : st.sole_corners_W[Index(Side::kRight)]) {
+    for (double d : {0.0, 0.04, 0.08}) {
+      const FallPrediction p =
+          PredictAboutCorner(predictor, k.head<2>(), in, Eigen::Vector2d(d, 0.0));
+      if (p.falls) best = std::min(best, std::abs(p.heading_deg));
+    }
+  }
+  EXPECT_GT(best, 35.0);
 }
 
 // (4) Single support, shaping toward 45°: the CoM shift moves the CoM toward the right sole's
