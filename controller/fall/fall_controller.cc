@@ -237,6 +237,20 @@ struct FallController::Impl {
                                 swings ? 4 : plan.support_polygon_size, *shaping_azimuth, X_W_shift,
                                 params.predictor.ground_z_m);
       }
+      // The stance ankle's pitch places the CoP at the heel when the target is ahead of the way
+      // the CoM falls now (the CoM then falls forward of the CoP; docs/controller.md *What
+      // limits single-support shaping*), in the foot's yaw frame G, without a swing. (Toward
+      // the toe when the target is behind: e4 toward 90° under the 2× rod 54° -> 45°, not
+      // kept.)
+      ankle_cop_heel = false;
+      if (com_shift_active && shift_in_ground && params.shaping_ankle_offset_rad > 0.0) {
+        const Eigen::Vector3d v(state.v_W_com.x(), state.v_W_com.y(), 0.0);
+        if (v.norm() > 0.01) {
+          const double u_x = (X_W_shift.linear().transpose() * v.normalized()).x();
+          const double ahead = com_shift_feature.f_A.x() - u_x;
+          ankle_cop_heel = ahead > params.shaping_ankle_min_turn;
+        }
+      }
     }
     status.shaping_used = shaping_azimuth.has_value();
   }
@@ -318,6 +332,11 @@ struct FallController::Impl {
       coords += rates * dt_s;
       JointsFromCoords(*model, coords, q);
     }
+    if (shaping_azimuth && ankle_cop_heel) {
+      // Past the servo's torque limit (kp · 0.1 rad = stall): the ankle pushes with all it has.
+      const int j = shaping_stance == Side::kLeft ? kLAnklePitch : kRAnklePitch;
+      q[j] = state.q_rad[j] - params.shaping_ankle_offset_rad;  // − : toe up
+    }
     // Joint speed limits at the control period, then ranges.
     for (int j = 0; j < kNumJoints; ++j) {
       const double max_step = model->Limit(static_cast<JointId>(j)).speed_rad_s * dt_s;
@@ -354,6 +373,7 @@ struct FallController::Impl {
   ComShiftFeature com_shift_feature;
   Eigen::Isometry3d X_W_shift = Eigen::Isometry3d::Identity();  // the target's frame
   bool shift_in_ground = true;    // the shift's target in G (else in the stance ankle frame)
+  bool ankle_cop_heel = false;    // the stance ankle pushes the CoP to the heel
   bool com_shift_active = false;  // a polygon to shift toward (else the inertia task alone)
   Eigen::Vector3d p_W_com_rest = Eigen::Vector3d::Zero();
   double last_time_s = 0.0;
@@ -409,6 +429,7 @@ void FallController::Reset(const SensorFrame& sensors, const GroundTruth* truth,
   s.status = FallStatus{};
   s.plan = SupportPlan{};
   s.shaping_azimuth.reset();
+  s.ankle_cop_heel = false;
   s.probe = ShapingProbe{};
   s.swing.Stop();
   s.detector.Reset();

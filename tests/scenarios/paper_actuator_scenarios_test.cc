@@ -144,11 +144,11 @@ TEST(PaperActuator, SingleSupportShapingFallsWherePredicted) {
 }
 
 // (4) Single support on the left foot, pushed from the left: falls right (90° ± 20°) without
-// shaping; shaping toward 0° bends it toward forward by ≥ 35° (measured 39.1° in ideal, 44.3° on
-// nao_hardware: 61.3° / 51.6°, with the CoM shift's target in the gravity-aligned frame at the
-// ankle; in the tilted ankle frame's x-y 37.5° / 28.7°; before the CoM shift 17° / 14°; the aim
-// of 20° from 0° is not met: at the trigger the robot already rolls over the right sole's outer
-// edge, docs/controller.md).
+// shaping; shaping toward 0° bends it toward forward by ≥ 40° (measured 44.6° in ideal, 46.2° on
+// nao_hardware: 55.8° / 49.7°, with the stance ankle pushing the CoP to the heel; 39.1° / 44.3°
+// before it, with the CoM shift's target in the gravity-aligned frame at the ankle; before the
+// CoM shift 17° / 14°). The aim of 20° from 0° is out of reach at this trigger (the pivot bound,
+// next test; docs/controller.md *What limits single-support shaping*).
 TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
   for (const char* profile : kProfiles) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
@@ -156,7 +156,7 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
     EXPECT_NEAR(none, 90.0, 20.0) << profile;
     const TrialRequest shaped = ShapedToward(SingleSupport(profile, SupportAction::kNone), 0.0);
     const double to0 = Heading(RunScenario(shaped, std::string("act_e4_shaping0_") + profile));
-    EXPECT_LT(to0, none - 35.0) << profile;
+    EXPECT_LT(to0, none - 40.0) << profile;
     EXPECT_GT(to0, 0.0) << profile;  // still on the right: the bend, not a flip
   }
 }
@@ -215,21 +215,20 @@ TEST(PaperActuator, SingleSupportTriggerStateBoundsTheShapedFallAwayFromForward)
 }
 
 // (4) Single support, shaping toward 45°: the CoM shift moves the CoM toward the right sole's
-// front-outer corner and the fall turns ≥ 27° toward the diagonal from the unshaped fall
-// (measured 28.7° ideal, 43.6° nao_hardware: 71.7° / 52.3°, the target in the gravity-aligned
-// frame at the ankle; in the tilted ankle frame's x-y 25.8° / 24.9°; before the CoM shift 11.5° /
-// 12.0°). The aim 45° ± 20° is met on nao_hardware, not in ideal (docs/controller.md).
+// front-outer corner and the stance ankle pushes the CoP to the heel (the target is ahead of the
+// fall: FallControllerParams::shaping_ankle_offset_rad); the fall turns ≥ 35° toward the
+// diagonal from the unshaped fall and within the aim 45° ± 20° in both profiles (measured 62.8°
+// ideal, 47.9° nao_hardware; without the ankle 71.7° / 52.3°, ideal outside the aim; the e4
+// sensitivity variants 52–80° / 48–83°, docs/reproduction.md).
+// The pivot bound of the previous test for 45°: 60.4° about the heel-outer corner.
 TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
   for (const char* profile : kProfiles) {
     const double none = Heading(RunScenario(SingleSupport(profile, SupportAction::kNone),
                                             std::string("act_e4_none45_") + profile));
     const TrialRequest r = ShapedToward(SingleSupport(profile, SupportAction::kNone), 45.0);
     const double h = Heading(RunScenario(r, std::string("act_e4_shaping45_") + profile));
-    EXPECT_LT(h, none - 27.0) << profile;
-    EXPECT_GT(h, 20.0) << profile;
-    if (std::string(profile) == "nao_hardware") {
-      EXPECT_NEAR(h, 45.0, 20.0) << profile;
-    }
+    EXPECT_LT(h, none - 35.0) << profile;
+    EXPECT_NEAR(h, 45.0, 20.0) << profile;
   }
 }
 
