@@ -32,14 +32,14 @@ namespace safefall {
 // The documented ranges (docs/api.md *Limits*; the push ranges are what a 5.3 kg NAO can meet,
 // docs/api.md *Physical limits*).
 struct ValidationLimits {
-  double max_force_N = 250.0;          // ≈ 5× the robot's weight: a hard adult shove
-  double max_push_duration_s = 5.0;    // a steady actuator push
-  double max_push_impulse_Ns = 100.0;  // force_N × duration_s
+  double max_force_N = kPushLimits.max_force_N;  // the push ranges: server/backend PushLimits
+  double max_push_duration_s = kPushLimits.max_duration_s;
+  double max_push_impulse_Ns = kPushLimits.max_impulse_Ns;
   double max_abs_heading_deg = 180.0;
   double min_push_height_m = 0.0;  // exclusive
   double max_push_height_m = 1.0;
-  double max_rod_speed_mps = 2.0;  // actuator push: (0, 2] m/s
-  double max_rod_stroke_m = 0.5;   // actuator push: (0, 0.5] m
+  double max_rod_speed_mps = kPushLimits.max_rod_speed_mps;
+  double max_rod_stroke_m = kPushLimits.max_rod_stroke_m;
   double min_speed = 0.05;
   double max_speed = 20.0;
   int max_step_count = 10000;

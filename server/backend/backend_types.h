@@ -117,6 +117,18 @@ inline constexpr std::array<std::string_view, 3> kPoseNames = {"stand", "single_
 
 inline constexpr std::array<std::string_view, 2> kPushKinds = {"force", "actuator"};
 
+// The documented push ranges (docs/api.md *Limits*, *Physical limits*: what a 5.3 kg NAO can
+// meet). The API's validation (server/api/json_codec.h ValidationLimits) and the fake NAO's
+// control channel both take them from here.
+struct PushLimits {
+  double max_force_N = 250.0;      // ≈ 5× the robot's weight: a hard adult shove
+  double max_duration_s = 5.0;     // a steady actuator push
+  double max_impulse_Ns = 100.0;   // force_N × duration_s
+  double max_rod_speed_mps = 2.0;  // actuator push: (0, 2] m/s
+  double max_rod_stroke_m = 0.5;   // actuator push: (0, 0.5] m
+};
+inline constexpr PushLimits kPushLimits{};
+
 // A push: a force on a body ("force"), or the paper's linear actuator ("actuator"): a rod that
 // starts just off the robot on the far side of `body` (its tip kRodStartGap_m from the robot's
 // surface, aimed at the body's CoM at `height_m`) and moves toward `heading_deg` at speed_mps

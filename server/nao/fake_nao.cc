@@ -24,6 +24,12 @@
 namespace safefall {
 namespace {
 
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
@@ -237,17 +243,24 @@ struct FakeNao::Impl {
       *error = "push kind must be force or actuator";
       return nullptr;
     }
-    if (!(p.duration_s > 0 && p.duration_s <= 5) || !std::isfinite(p.heading_deg)) {
-      *error = "push needs duration_s 0-5 and a finite heading_deg";
+    // The API's ranges (kPushLimits); the server validated the request already, this channel
+    // is also open to scripts.
+    const PushLimits& L = kPushLimits;
+    if (!(p.duration_s > 0 && p.duration_s <= L.max_duration_s) || !std::isfinite(p.heading_deg)) {
+      *error =
+          "push needs duration_s in (0, " + Num(L.max_duration_s) + "] and a finite heading_deg";
       return nullptr;
     }
-    if (!p.IsActuator() && !(p.force_N >= 0 && p.force_N <= 500)) {
-      *error = "a force push needs force_N 0-500";
+    if (!p.IsActuator() && !(p.force_N >= 0 && p.force_N <= L.max_force_N &&
+                             p.force_N * p.duration_s <= L.max_impulse_Ns)) {
+      *error = "a force push needs force_N in [0, " + Num(L.max_force_N) +
+               "] and force_N × duration_s at most " + Num(L.max_impulse_Ns) + " N s";
       return nullptr;
     }
-    if (p.IsActuator() &&
-        !(p.speed_mps > 0 && p.speed_mps <= 2 && p.stroke_m > 0 && p.stroke_m <= 0.5)) {
-      *error = "an actuator push needs speed_mps in (0, 2] and stroke_m in (0, 0.5]";
+    if (p.IsActuator() && !(p.speed_mps > 0 && p.speed_mps <= L.max_rod_speed_mps &&
+                            p.stroke_m > 0 && p.stroke_m <= L.max_rod_stroke_m)) {
+      *error = "an actuator push needs speed_mps in (0, " + Num(L.max_rod_speed_mps) +
+               "] and stroke_m in (0, " + Num(L.max_rod_stroke_m) + "]";
       return nullptr;
     }
     const mjModel* m = world->model();

@@ -208,6 +208,47 @@ void ExpectSafeWithin100ms(const std::vector<nlohmann::json>& events, const char
       << what << ": " << e.dump();
 }
 
+// The fake NAO's control channel (open to scripts) refuses the pushes the API refuses, with the
+// API's ranges (kPushLimits), and a refused push starts nothing.
+TEST(FakeNaoControl, PushesOutsideTheApiRangesAreRefusedAndStartNothing) {
+  testing::FakeNaoRig rig;
+  ASSERT_TRUE(rig.ok());
+  const PushLimits& L = kPushLimits;
+  const nlohmann::json refused[] = {
+      {{"op", "push"}, {"heading_deg", 0}, {"force_N", L.max_force_N + 1}, {"duration_s", 0.1}},
+      {{"op", "push"},
+       {"heading_deg", 0},
+       {"force_N", L.max_force_N},
+       {"duration_s", 1.01 * L.max_impulse_Ns / L.max_force_N}},
+      {{"op", "push"}, {"heading_deg", 0}, {"force_N", 10}, {"duration_s", L.max_duration_s + 1}},
+      {{"op", "push"},
+       {"kind", "actuator"},
+       {"heading_deg", 0},
+       {"speed_mps", L.max_rod_speed_mps + 0.1},
+       {"stroke_m", 0.2},
+       {"duration_s", 1}},
+      {{"op", "push"},
+       {"kind", "actuator"},
+       {"heading_deg", 0},
+       {"speed_mps", 0.1},
+       {"stroke_m", L.max_rod_stroke_m + 0.1},
+       {"duration_s", 1}},
+  };
+  for (const nlohmann::json& r : refused) {
+    const nlohmann::json reply = rig.Control(r);
+    EXPECT_FALSE(reply.value("ok", true)) << r.dump();
+    EXPECT_FALSE(reply.value("error", std::string()).empty()) << r.dump();
+    EXPECT_FALSE(rig.Control({{"op", "state"}}).value("push_active", true)) << r.dump();
+  }
+  // At the limit it is accepted.
+  EXPECT_TRUE(rig.Control({{"op", "push"},
+                           {"heading_deg", 0},
+                           {"force_N", L.max_force_N},
+                           {"duration_s", L.max_impulse_Ns / L.max_force_N}})
+                  .value("ok", false));
+  EXPECT_TRUE(rig.Control({{"op", "state"}}).value("push_active", false));
+}
+
 TEST(NaoLinkFaults, ServerGoneStallCorruptionAndReplay) {
   testing::FakeNaoRig rig;
   ASSERT_TRUE(rig.ok());
