@@ -9,6 +9,7 @@
 import { $ } from './ui.js';
 import { fmtHeading, wrapDeg } from './frames.js';
 import { httpJson } from './connection.js';
+import { hitText } from './trial_fields.js';
 
 // The paper's push (Sec. V-B): "a steady push from behind until it switches to fall control
 // mode" by a linear actuator, the robot's trigger from its IMU lean. The presets are the actuator
@@ -168,7 +169,8 @@ export class PushPanel {
       objects: app.objects.objects }, null, 120);
     $('trial-btn').disabled = false;
     if (r) {
-      app.ui.toast(`Headless trial #${r.id}: ${r.fell ? `fell toward ${fmtHeading(r.fall_heading_deg)}` : 'did not fall'}`, 'info');
+      const hit = (r.request?.objects ?? []).length || (r.objects_hit ?? []).length ? `; objects hit: ${hitText(r)}` : '';
+      app.ui.toast(`Headless trial #${r.id}: ${r.fell ? `fell toward ${fmtHeading(r.fall_heading_deg)}` : 'did not fall'}${hit}`, 'info');
       app.trials.remember(r);
       await app.trials.refresh();
     }

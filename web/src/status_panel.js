@@ -8,7 +8,7 @@
 
 import { $ } from './ui.js';
 import { fmt, fmtHeading, headingDistanceDeg } from './frames.js';
-import { strategyText } from './trial_fields.js';
+import { hitText, strategyText } from './trial_fields.js';
 
 export const StatusConfig = {
   eventLogLength: 8,
@@ -105,7 +105,7 @@ export class StatusPanel {
     const target = r.request?.controller?.target_heading_deg;
     const err = Number.isFinite(measured) && Number.isFinite(predicted) ? headingDistanceDeg(measured, predicted) : null;
     const terr = Number.isFinite(measured) && Number.isFinite(target) ? headingDistanceDeg(measured, target) : null;
-    const hit = (r.objects_hit ?? []).length ? r.objects_hit.join(', ') : 'none';
+    const hit = hitText(r);
     const id = r.id !== undefined ? ` (trial #${r.id})` : '';
     el.dataset.measuredHeading = Number.isFinite(measured) ? String(measured) : '';
     el.dataset.fell = String(r.fell ?? true);

@@ -57,6 +57,17 @@ export function trialRecord(r) {
 
 export const kRecordFields = Object.keys(trialRecord({}));
 
+// What a trial hit and where: "vase at (0.35, 0.00) m, t = 1.74 s" from the full result's
+// object_hit events (docs/api.md), else the names of objects_hit (a summary has no events);
+// "none" when it hit nothing.
+export function hitText(r) {
+  const names = r.objects_hit ?? [];
+  if (!names.length) return 'none';
+  const events = (r.events ?? []).filter((e) => e.event === 'object_hit' && e.detail);
+  if (!events.length) return names.join(', ');
+  return events.map((e) => (Number.isFinite(e.t) ? `${e.detail}, t = ${e.t.toFixed(2)} s` : e.detail)).join('; ');
+}
+
 // Short push description: "force 10.2 N × 5 s → 0°, release" / "actuator 0.1 m/s, 0.1 m → 90°".
 export function pushText(rec) {
   if (rec.push_kind === null) return '—';

@@ -12,7 +12,7 @@
 import { httpJson } from './connection.js';
 import { fmt, fmtHeading } from './frames.js';
 import { trialStyle, styleSwatchSvg } from './plots.js';
-import { trialRecord, kTableColumns, kRecordFields, recordsToCsv, strategyText, csvCell } from './trial_fields.js';
+import { trialRecord, kTableColumns, kRecordFields, recordsToCsv, strategyText, csvCell, hitText } from './trial_fields.js';
 
 export const TrialsConfig = {
   maxListed: 50,
@@ -282,7 +282,8 @@ export class Trials {
     const ttf = Number.isFinite(trial.time_to_fall_s)
       ? `, time to fall ${fmt(trial.time_to_fall_s, 2, 's')}${Number.isFinite(trial.predicted_time_to_fall_s) ? ` (predicted ${fmt(trial.predicted_time_to_fall_s, 2, 's')})` : ''}`
       : '';
-    this.$('replay-title').textContent = `Trial #${trial.id} — ${strategyText(trial)}, fall ${fmtHeading(trial.fall_heading_deg)}${ttf} — ${robot}`;
+    const hit = (trial.request?.objects ?? []).length || (trial.objects_hit ?? []).length ? `, objects hit: ${hitText(trial)}` : '';
+    this.$('replay-title').textContent = `Trial #${trial.id} — ${strategyText(trial)}, fall ${fmtHeading(trial.fall_heading_deg)}${ttf}${hit} — ${robot}`;
     this.renderTable_();
     this.hooks_.onReplayStart?.(this.replay);
     this.seek(t0);
@@ -295,6 +296,7 @@ export class Trials {
     this.$('replay').classList.add('disabled');
     this.$('replay-title').textContent = 'Pick a trial to replay it.';
     this.$('replay-time').textContent = '— s';
+    this.$('replay-scrub').value = '0';
     this.renderTable_();
     this.hooks_.onReplayStop?.();
   }
