@@ -198,9 +198,9 @@ void SupportPlanner::WidenToTwin(SupportPlan& shaped, const SupportPlan& twin,
       std::remainder(shaped.prediction.heading_deg - twin.prediction.heading_deg, 360.0);
   const double center = twin.prediction.heading_deg + 0.5 * arc;
   const double u = Uncertainty_deg(shaped.action, false) + 0.5 * std::abs(arc);
+  const double before_m = shaped.clearance_m;
   shaped.clearance_m = RobustClearance_m(center, u, in);
-  shaped.score = shaped.clearance_m - Cost_m(shaped.action, true);
-  if (!shaped.trusted) shaped.score -= 1e3;
+  if (std::isfinite(before_m)) shaped.score += shaped.clearance_m - before_m;
 }
 
 FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPredictorInput& p,
@@ -283,7 +283,8 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
 }
 
 SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverData& data,
-                                     bool shaping, bool full_grid, const SupportPlan* seed) const {
+                                     bool shaping, bool full_grid, const SupportPlan* seed,
+                                     bool seed_cell_only) const {
   const RobotState& s = *in.state;
   const Side stance_side = OtherSide(swing);
   if (!CarriesLoad(s, stance_side, predictor_->config().ground_z_m)) return PlanNone(in, shaping);
@@ -447,6 +448,8 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
             const StepCell c{ti, a, ri, yi};
             rank(c, evaluate(c, false, nullptr));
           }
+  } else if (seeded && seed_cell_only) {
+    rank(seed->step_cell, evaluate(seed->step_cell, false, nullptr));
   } else if (seeded) {
     // Shaped: the unshaped search's step is the seed; only its neighbourhood is searched again
     // (shaping moves the predicted heading, rarely the best place to land).
@@ -519,8 +522,12 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
   int n = 0;
   std::array<SupportPlan, kMaxPlanCandidates> cands;  // every valid candidate (fallback rule)
   int n_cands = 0;
-  std::array<SupportPlan, 2> unshaped_step{};  // per swing side: seeds the shaped step's search
-  std::array<SupportPlan, 5> unshaped_of{};    // per action: a shaped candidate's twin
+  // Per action (none, lifts, steps): the unshaped candidate, which seeds the shaped step's search
+  // and is a shaped candidate's twin (WidenToTwin).
+  static_assert(static_cast<int>(SupportAction::kStepRight) == 4);
+  std::array<SupportPlan, 5> unshaped_of{};
+  std::array<bool, 5> have_unshaped{};
+  const bool objects_mode = !in.target_heading_deg && in.objects && !in.objects->empty();
   for (int sh = 0; sh < 2; ++sh) {
     const bool shaping = sh == 1;
     if (shaping && !in.shaping.valid) continue;
@@ -539,9 +546,10 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
         case SupportAction::kStepLeft:
         case SupportAction::kStepRight: {
           const Side swing = a == SupportAction::kStepLeft ? Side::kLeft : Side::kRight;
-          SupportPlan& unshaped = unshaped_step[Index(swing)];
-          c = PlanStep(swing, in, data, shaping, false, shaping ? &unshaped : nullptr);
-          if (!shaping) unshaped = c;
+          const SupportPlan* seed = shaping && have_unshaped[static_cast<std::size_t>(a)]
+                                        ? &unshaped_of[static_cast<std::size_t>(a)]
+                                        : nullptr;
+          c = PlanStep(swing, in, data, shaping, false, seed);
           break;
         }
         default:
@@ -549,9 +557,20 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
           break;
       }
       const bool valid = c.action == a;
-      SupportPlan& twin = unshaped_of[static_cast<int>(a) % 5];
-      if (!shaping) twin = c;
-      if (valid && shaping && twin.action == a) WidenToTwin(c, twin, in);
+      const std::size_t ai = static_cast<std::size_t>(a);
+      if (!shaping && valid) {
+        unshaped_of[ai] = c;
+        have_unshaped[ai] = true;
+      }
+      if (valid && shaping && objects_mode && !shaped) {  // forced shaping has no twins
+        // The twin: the same action without shaping; for a step, at the shaped step's landing.
+        if (a == SupportAction::kStepLeft || a == SupportAction::kStepRight) {
+          const SupportPlan own = PlanStep(c.swing, in, data, false, false, &c, true);
+          if (own.action == a) WidenToTwin(c, own, in);
+        } else if (have_unshaped[ai]) {
+          WidenToTwin(c, unshaped_of[ai], in);
+        }
+      }
       if (valid && n_cands < static_cast<int>(cands.size())) cands[n_cands++] = c;
       if (summaries && n < kMaxCandidateSummaries) {
         CandidateSummary& cs = (*summaries)[n++];
@@ -568,7 +587,6 @@ SupportPlan SupportPlanner::Plan(SupportAction requested, const PlannerInput& in
   }
   // Nothing predicted to clear every object: the smallest predicted overlap (nominal clearance),
   // shaping preferred on ties within shaping_preference_m.
-  const bool objects_mode = !in.target_heading_deg && in.objects && !in.objects->empty();
   if (objects_mode && best.trusted && best.clearance_m < 0.0) {
     SupportPlan fallback = best;
     double fallback_value = -kInf;

@@ -89,7 +89,7 @@ struct SupportPlannerConfig {
   double uncertainty_none_deg = 5.0;
   double uncertainty_lift_deg = 12.0;
   double uncertainty_step_deg = 15.0;
-  double uncertainty_shaping_deg = 15.0;  // added when shaping
+  double uncertainty_shaping_deg = 15.0;  // added when shaping a fixed action (auto: WidenToTwin)
   double step_cost_m = 0.02;           // tie-breaks: a step must buy this much more clearance …
   double lift_cost_m = 0.005;          // … a lift this much …
   double shaping_preference_m = 0.02;  // no safe candidate: shaping wins ties within this
@@ -203,9 +203,11 @@ class SupportPlanner {
  private:
   SupportPlan PlanLift(Side swing, const PlannerInput& in, bool shaping) const;
   // full_grid: every grid point (an explicit step_* request); else the coarse-to-fine search
-  // (auto), or with `seed` (the unshaped step of the same foot) only the seed's neighbourhood.
+  // (auto), or with `seed` (the unshaped step of the same foot) only the seed's neighbourhood —
+  // or, with seed_cell_only, the seed's own cell (a shaped step's unshaped twin).
   SupportPlan PlanStep(Side swing, const PlannerInput& in, SolverData& data, bool shaping,
-                       bool full_grid, const SupportPlan* seed = nullptr) const;
+                       bool full_grid, const SupportPlan* seed = nullptr,
+                       bool seed_cell_only = false) const;
   SupportPlan PlanNone(const PlannerInput& in, bool shaping) const;
   // The predictor input with the shaping effect applied (stance side's CoM shift).
   FallPredictorInput Shaped(const PlannerInput& in, const FallPredictorInput& p, Side stance,
@@ -213,8 +215,10 @@ class SupportPlanner {
   double Uncertainty_deg(SupportAction a, bool shaping) const;
   double Cost_m(SupportAction a, bool shaping) const;
   void Finish(SupportPlan& plan, const PlannerInput& in) const;
-  // A shaped candidate's robust clearance over the arc from its unshaped twin's heading to its
-  // own (the shaping may do anything from nothing to all it is predicted to do), ± uncertainty.
+  // A shaped candidate's robust clearance over the arc from its unshaped twin's heading (the same
+  // action, for a step the same landing, without shaping) to its own — the shaping may do
+  // anything from nothing to all it is predicted to do — ± the action's uncertainty. The score
+  // moves by the clearance's change (the other terms stay). Objects mode only.
   void WidenToTwin(SupportPlan& shaped, const SupportPlan& twin, const PlannerInput& in) const;
 
   static FallPredictorConfig SearchConfig(FallPredictorConfig c, int factor) {

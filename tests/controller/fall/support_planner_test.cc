@@ -128,6 +128,48 @@ TEST(SupportPlanner, AShapedCandidateIsNeverSaferThanItsUnshapedTwin) {
   EXPECT_GT(bent, 0);  // the shaping is predicted to bend some candidates (else nothing is tested)
 }
 
+// `auto` with inertia_shaping on makes every candidate shaped (docs/api.md): there are no
+// unshaped twins, so each candidate is scored as the same action requested alone is.
+TEST(SupportPlanner, ForcedShapingScoresEachCandidateAsItsFixedAction) {
+  SensorFrame s;
+  GroundTruth t;
+  FallControllerConfig config;
+  config.support_action = SupportAction::kAuto;
+  auto probe = testing::StandingController(s, t, config);
+  ASSERT_TRUE(probe);
+  TiltUntilTrigger(*probe, s, t);
+  ASSERT_TRUE(probe->status().default_heading_deg);
+  // An object beside the default path (40° off it, 0.5 m out): the intervals the candidates are
+  // scored over decide how close to it they count.
+  const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe->status().default_heading_deg + 40.0);
+  config.inertia_shaping = true;
+  auto run = [&](SupportAction action) {
+    config.support_action = action;
+    auto c = testing::StandingController(s, t, config);
+    EXPECT_TRUE(c);
+    c->SetObjects({{0.5 * d + c->state().p_W_com.head<2>(), 0.05, 1.0}});
+    TiltUntilTrigger(*c, s, t);
+    return c;
+  };
+  const auto automatic = run(SupportAction::kAuto);
+  const FallStatus& st = automatic->status();
+  ASSERT_EQ(st.candidate_count, kMaxPlanCandidates / 2);
+  int compared = 0;
+  for (SupportAction a :
+       {SupportAction::kNone, SupportAction::kLiftLeft, SupportAction::kLiftRight}) {
+    const auto fixed = run(a);
+    ASSERT_TRUE(fixed->status().clearance_m);
+    for (int i = 0; i < st.candidate_count; ++i) {
+      if (st.candidates[i].action != a) continue;
+      EXPECT_TRUE(st.candidates[i].shaping);
+      EXPECT_NEAR(st.candidates[i].clearance_m, *fixed->status().clearance_m, 1e-9)
+          << SupportActionName(a);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 3);
+}
+
 TEST(SupportPlanner, StepsNeverLandOnAnObject) {
   FallControllerConfig config;
   config.support_action = SupportAction::kStepRight;
