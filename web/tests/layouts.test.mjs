@@ -59,6 +59,25 @@ test('1024×700: overlays cover little of the 3D view and fold; one scroll area 
   await context.close();
 });
 
+test('1280×800 and 1366×768 (between the breakpoints): every column of a trial row in view', { timeout: 180000 }, async () => {
+  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6,
+    push: { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true },
+    objects: [{ name: 'vase', x_m: 0.35, y_m: 0.0, radius_m: 0.06, height_m: 0.3 }],
+    controller: { support_action: 'auto', inertia_shaping: true, target_heading_deg: 45, enabled: true } });
+  for (const [width, height] of [[1280, 800], [1366, 768]]) {
+    const { page, context, consoleErrors } = await openViewer(browser, server, { width, height });
+    await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'trial listed' });
+    const wrap = await page.locator('#trials-panel .table-wrap').boundingBox();
+    for (const col of ['push', 'strategy', 't_fall', 'hit']) {
+      const cell = await page.locator(`#trials-table tr[data-id="${trial.id}"] td[data-col=${col}]`).boundingBox();
+      assert.ok(cell.x + cell.width <= wrap.x + wrap.width + 1, `${col} cut off at ${width} px: ends at ${cell.x + cell.width}, table at ${wrap.x + wrap.width}`);
+    }
+    await screenshot(page, `layout_${width}x${height}`);
+    assert.deepEqual(consoleErrors, []);
+    await context.close();
+  }
+});
+
 test('414×896 phone: Push on the 3D view pushes, no sideways scrolling, overlays folded', { timeout: 120000 }, async () => {
   const { page, context, consoleErrors } = await openViewer(browser, server, { width: 414, height: 896 });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
