@@ -148,7 +148,12 @@ int Main(int argc, char** argv) {
     return 1;
   }
   sim->SetTrialMaxTime(request.max_time_s);
-  while (sim->time_s() + 1e-9 < request.push_delay_s) sim->StepControl();
+  while (sim->time_s() + 1e-9 < request.push_delay_s) {
+    if (!sim->StepControl()) {
+      std::fprintf(stderr, "the simulation stopped before the push\n");
+      return 1;
+    }
+  }
   if (sim->Push(request.push, &error) == 0) {
     std::fprintf(stderr, "%s\n", error.message.c_str());
     return 1;

@@ -243,12 +243,13 @@ struct FallController::Impl {
       // the toe when the target is behind: e4 toward 90° under the 2× rod 54° -> 45°, not
       // kept.)
       ankle_cop_heel = false;
-      if (com_shift_active && shift_in_ground && params.shaping_ankle_offset_rad > 0.0) {
+      if (params.shaping_com_shift && com_shift_active && shift_in_ground &&
+          params.shaping_ankle_offset_rad > 0.0) {
         const Eigen::Vector3d v(state.v_W_com.x(), state.v_W_com.y(), 0.0);
         if (v.norm() > 0.01) {
           const double u_x = (X_W_shift.linear().transpose() * v.normalized()).x();
           const double ahead = com_shift_feature.f_A.x() - u_x;
-          ankle_cop_heel = ahead > params.shaping_ankle_min_turn;
+          ankle_cop_heel = ahead > params.shaping_ankle_min_ahead;
         }
       }
     }

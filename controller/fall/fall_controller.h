@@ -43,10 +43,11 @@ struct FallControllerParams {
   bool shaping_inertia = true;
   // Without a swing, the stance ankle's pitch servo is driven this far toe-up past the measured
   // angle (beyond its torque limit, kp · 0.1 rad) to put the CoP at the heel when the target is
-  // ahead of the CoM's fall direction by more than shaping_ankle_min_turn (in x of the foot's
-  // yaw frame, unit vectors; 0: off). docs/controller.md *What limits single-support shaping*.
+  // ahead of the CoM's fall direction: the x (forward, in the foot's yaw frame G) of the unit
+  // vector toward the target minus that of the CoM's velocity above shaping_ankle_min_ahead
+  // (offset 0: off). docs/controller.md *What limits single-support shaping*.
   double shaping_ankle_offset_rad = 0.3;
-  double shaping_ankle_min_turn = 0.34;                          // sin 20°
+  double shaping_ankle_min_ahead = 0.34;                         // difference of unit-vector x in G
   double fallen_com_height_fraction = kFallenComHeightFraction;  // fallen: CoM below this × rest
   double fallen_lean_rad = 1.2;      // … or the torso leaning more than this
   double catch_height_m = 0.035;     // an unloaded sole this low catches a tilt (trigger check)

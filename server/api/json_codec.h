@@ -35,9 +35,9 @@ struct ValidationLimits {
   double max_force_N = kPushLimits.max_force_N;  // the push ranges: server/backend PushLimits
   double max_push_duration_s = kPushLimits.max_duration_s;
   double max_push_impulse_Ns = kPushLimits.max_impulse_Ns;
-  double max_abs_heading_deg = 180.0;
-  double min_push_height_m = 0.0;  // exclusive
-  double max_push_height_m = 1.0;
+  double max_abs_heading_deg = kPushLimits.max_abs_heading_deg;  // every API heading
+  double min_push_height_m = 0.0;                                // exclusive
+  double max_push_height_m = kPushLimits.max_height_m;
   double max_rod_speed_mps = kPushLimits.max_rod_speed_mps;
   double max_rod_stroke_m = kPushLimits.max_rod_stroke_m;
   double min_speed = 0.05;

@@ -121,11 +121,13 @@ inline constexpr std::array<std::string_view, 2> kPushKinds = {"force", "actuato
 // meet). The API's validation (server/api/json_codec.h ValidationLimits) and the fake NAO's
 // control channel both take them from here.
 struct PushLimits {
-  double max_force_N = 250.0;      // ≈ 5× the robot's weight: a hard adult shove
-  double max_duration_s = 5.0;     // a steady actuator push
-  double max_impulse_Ns = 100.0;   // force_N × duration_s
-  double max_rod_speed_mps = 2.0;  // actuator push: (0, 2] m/s
-  double max_rod_stroke_m = 0.5;   // actuator push: (0, 0.5] m
+  double max_force_N = 250.0;          // ≈ 5× the robot's weight: a hard adult shove
+  double max_duration_s = 5.0;         // a steady actuator push
+  double max_impulse_Ns = 100.0;       // force_N × duration_s
+  double max_rod_speed_mps = 2.0;      // actuator push: (0, 2] m/s
+  double max_rod_stroke_m = 0.5;       // actuator push: (0, 0.5] m
+  double max_height_m = 1.0;           // application height: (0, 1] m above the floor
+  double max_abs_heading_deg = 180.0;  // heading_deg in [-180, 180]
 };
 inline constexpr PushLimits kPushLimits{};
 

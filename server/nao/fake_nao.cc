@@ -246,9 +246,14 @@ struct FakeNao::Impl {
     // The API's ranges (kPushLimits); the server validated the request already, this channel
     // is also open to scripts.
     const PushLimits& L = kPushLimits;
-    if (!(p.duration_s > 0 && p.duration_s <= L.max_duration_s) || !std::isfinite(p.heading_deg)) {
-      *error =
-          "push needs duration_s in (0, " + Num(L.max_duration_s) + "] and a finite heading_deg";
+    if (!(p.duration_s >= 0 && p.duration_s <= L.max_duration_s) ||
+        !(std::abs(p.heading_deg) <= L.max_abs_heading_deg)) {
+      *error = "push needs duration_s in [0, " + Num(L.max_duration_s) + "] and heading_deg in [-" +
+               Num(L.max_abs_heading_deg) + ", " + Num(L.max_abs_heading_deg) + "]";
+      return nullptr;
+    }
+    if (p.height_m && !(*p.height_m > 0 && *p.height_m <= L.max_height_m)) {
+      *error = "push height_m must be in (0, " + Num(L.max_height_m) + "]";
       return nullptr;
     }
     if (!p.IsActuator() && !(p.force_N >= 0 && p.force_N <= L.max_force_N &&

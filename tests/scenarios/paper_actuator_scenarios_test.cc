@@ -204,14 +204,21 @@ TEST(PaperActuator, SingleSupportTriggerStateBoundsTheShapedFallAwayFromForward)
   in.fallen_com_height_m = c.params().fallen_com_height_fraction * p_W_rest.z();
   const FallPredictor predictor(c.params().predictor);
   double best = 1e9;
+  int falls = 0;
   for (const Eigen::Vector3d& k : st.sole_corners_W[Index(Side::kRight)]) {
     for (double d : {0.0, 0.04, 0.08}) {
       const FallPrediction p =
           PredictAboutCorner(predictor, k.head<2>(), in, Eigen::Vector2d(d, 0.0));
-      if (p.falls) best = std::min(best, std::abs(p.heading_deg));
+      EXPECT_TRUE(p.valid);
+      if (p.falls) {
+        ++falls;
+        best = std::min(best, std::abs(p.heading_deg));
+      }
     }
   }
+  ASSERT_GT(falls, 0);  // else there is no bound to compare
   EXPECT_GT(best, 35.0);
+  EXPECT_LT(best, 90.0);
 }
 
 // (4) Single support, shaping toward 45°: the CoM shift moves the CoM toward the right sole's
