@@ -108,6 +108,7 @@ int Main(int argc, char** argv) {
   std::string json_text;
   int every = 1;
   FallControllerParams params;
+  params.record_shaping_probe = true;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
       json_text = argv[++i];

@@ -292,11 +292,12 @@ struct FallController::Impl {
       CoordVector coords = CoordsFromJoints(*model, q);
       const CoordVector used = (coords - CoordsFromJoints(*model, q_cmd)) / dt_s;
       const double scale = InertiaShaper::SpeedScale(*model, rates, used);
-      {
-        probe.active = true;
-        probe.stance = shaping_stance;
-        probe.X_W_frame = X_W_shift;
-        probe.feature = com_shift_feature;
+      probe.active = true;
+      probe.stance = shaping_stance;
+      probe.X_W_frame = X_W_shift;
+      probe.feature = com_shift_feature;
+      probe.shift_scale = scale;
+      if (params.record_shaping_probe) {
         probe.com_cmd = ComShiftTask::Com_A(data, shaping_stance, X_G_A);
         probe.target = com_shift.Target_A(com_shift_feature, probe.com_cmd);
         Eigen::Vector2d v = com_shift.config().gain_1_s * (probe.target - probe.com_cmd);
@@ -304,7 +305,6 @@ struct FallController::Impl {
           v *= com_shift.config().max_speed_m_s / v.norm();
         probe.v_d = v;
         probe.v_achieved = com_shift.ComJacobian(data, shaping_stance, X_G_A.linear()) * rates;
-        probe.shift_scale = scale;
       }
       rates *= scale;
       coords += rates * dt_s;

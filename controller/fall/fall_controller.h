@@ -37,6 +37,9 @@ struct FallControllerParams {
   SwingLegTaskConfig swing;
   InertiaShaperConfig shaper;
   ComShiftTaskConfig com_shift;
+  // Fill ShapingProbe's CoM fields (CoM, target, asked and achieved velocity: one more CoM and
+  // CoM-Jacobian evaluation per shaping tick) — diagnostics only (bench/shaping_probe).
+  bool record_shaping_probe = false;
   // Inertia shaping runs as the CoM shift (ComShiftTask) toward the target pivot and/or the
   // inertia task (InertiaShaper) in the primary task's null space.
   bool shaping_com_shift = true;
@@ -56,7 +59,8 @@ struct FallControllerParams {
 
 // What the CoM shift did on the last acting tick (diagnostics: bench/shaping_probe.cc, the
 // measurement of docs/controller.md *What limits single-support shaping*). Frame G/A as in
-// ComShiftTask; all zero before shaping acts.
+// ComShiftTask; `active` false (and the rest at their defaults) before shaping acts. The CoM
+// fields (target, com_cmd, v_d, v_achieved) only with FallControllerParams::record_shaping_probe.
 struct ShapingProbe {
   bool active = false;
   Side stance = Side::kLeft;
