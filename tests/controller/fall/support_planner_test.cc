@@ -27,6 +27,38 @@ void TiltUntilTrigger(FallController& c, SensorFrame& s, GroundTruth& t) {
   }
 }
 
+// The world heading the tilt falls toward with `auto` and no objects [deg]; NaN if it does not.
+double DefaultTiltHeading_deg(SensorFrame& s, GroundTruth& t) {
+  FallControllerConfig config;
+  config.support_action = SupportAction::kAuto;
+  auto probe = testing::StandingController(s, t, config);
+  if (!probe) return std::nan("");
+  TiltUntilTrigger(*probe, s, t);
+  return probe->status().default_heading_deg.value_or(std::nan(""));
+}
+
+// A standing controller with one object `dist_m` from the CoM toward `heading_deg`, tilted until
+// it triggers.
+std::unique_ptr<FallController> TiltedWithObject(const FallControllerConfig& config, SensorFrame& s,
+                                                 GroundTruth& t, double heading_deg, double dist_m,
+                                                 double radius_m) {
+  auto c = testing::StandingController(s, t, config);
+  if (!c) return nullptr;
+  const Eigen::Vector2d d = DirectionFromHeadingDeg(heading_deg);
+  c->SetObjects({{dist_m * d + c->state().p_W_com.head<2>(), radius_m, 1.0}});
+  TiltUntilTrigger(*c, s, t);
+  return c;
+}
+
+// `auto`, tilted toward where it falls without objects, with an object 0.35 m along that path.
+std::unique_ptr<FallController> AutoTiltedOntoAnObjectInItsPath(SensorFrame& s, GroundTruth& t) {
+  const double heading_deg = DefaultTiltHeading_deg(s, t);
+  if (!std::isfinite(heading_deg)) return nullptr;
+  FallControllerConfig config;
+  config.support_action = SupportAction::kAuto;
+  return TiltedWithObject(config, s, t, heading_deg, 0.35, 0.08);
+}
+
 TEST(SupportPlanner, MetricClearanceIsNegativeOnTheObjectAndWeighted) {
   auto model = RobotModel::Load(testing::kNaoModelPath);
   ASSERT_TRUE(model);
@@ -55,18 +87,8 @@ TEST(SupportPlanner, MetricClearanceIsNegativeOnTheObjectAndWeighted) {
 TEST(SupportPlanner, AutoPublishesEveryCandidateAndChoosesTheBestScore) {
   SensorFrame s;
   GroundTruth t;
-  FallControllerConfig config;
-  config.support_action = SupportAction::kAuto;
-  // Where the tilt falls without objects, then an object 0.35 m along that path.
-  auto probe = testing::StandingController(s, t, config);
-  ASSERT_TRUE(probe);
-  TiltUntilTrigger(*probe, s, t);
-  ASSERT_TRUE(probe->status().default_heading_deg);
-  const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe->status().default_heading_deg);
-  auto c = testing::StandingController(s, t, config);
+  auto c = AutoTiltedOntoAnObjectInItsPath(s, t);
   ASSERT_TRUE(c);
-  c->SetObjects({{0.35 * d + c->state().p_W_com.head<2>(), 0.08, 1.0}});
-  TiltUntilTrigger(*c, s, t);
   const FallStatus& st = c->status();
   ASSERT_NE(st.phase, FallPhase::kBalancing);
   // none, two lifts, two steps, each with and without shaping (both feet loaded).
@@ -98,17 +120,8 @@ TEST(SupportPlanner, AutoPublishesEveryCandidateAndChoosesTheBestScore) {
 TEST(SupportPlanner, AShapedCandidateIsNeverSaferThanItsUnshapedTwin) {
   SensorFrame s;
   GroundTruth t;
-  FallControllerConfig config;
-  config.support_action = SupportAction::kAuto;
-  auto probe = testing::StandingController(s, t, config);
-  ASSERT_TRUE(probe);
-  TiltUntilTrigger(*probe, s, t);
-  ASSERT_TRUE(probe->status().default_heading_deg);
-  const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe->status().default_heading_deg);
-  auto c = testing::StandingController(s, t, config);
+  auto c = AutoTiltedOntoAnObjectInItsPath(s, t);
   ASSERT_TRUE(c);
-  c->SetObjects({{0.35 * d + c->state().p_W_com.head<2>(), 0.08, 1.0}});
-  TiltUntilTrigger(*c, s, t);
   const FallStatus& st = c->status();
   ASSERT_EQ(st.candidate_count, kMaxPlanCandidates);
   int pairs = 0, bent = 0;
@@ -134,21 +147,15 @@ TEST(SupportPlanner, ForcedShapingScoresEachCandidateAsItsFixedAction) {
   SensorFrame s;
   GroundTruth t;
   FallControllerConfig config;
-  config.support_action = SupportAction::kAuto;
-  auto probe = testing::StandingController(s, t, config);
-  ASSERT_TRUE(probe);
-  TiltUntilTrigger(*probe, s, t);
-  ASSERT_TRUE(probe->status().default_heading_deg);
   // An object beside the default path (40° off it, 0.5 m out): the intervals the candidates are
   // scored over decide how close to it they count.
-  const Eigen::Vector2d d = DirectionFromHeadingDeg(*probe->status().default_heading_deg + 40.0);
+  const double heading_deg = DefaultTiltHeading_deg(s, t);
+  ASSERT_TRUE(std::isfinite(heading_deg));
   config.inertia_shaping = true;
   auto run = [&](SupportAction action) {
     config.support_action = action;
-    auto c = testing::StandingController(s, t, config);
+    auto c = TiltedWithObject(config, s, t, heading_deg + 40.0, 0.5, 0.05);
     EXPECT_TRUE(c);
-    c->SetObjects({{0.5 * d + c->state().p_W_com.head<2>(), 0.05, 1.0}});
-    TiltUntilTrigger(*c, s, t);
     return c;
   };
   const auto automatic = run(SupportAction::kAuto);
