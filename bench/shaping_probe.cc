@@ -17,10 +17,9 @@
 
 #include "controller/fall/fall_controller.h"
 #include "controller/fall/pivot_bound.h"
+#include "controller/fall/predictor_input.h"
 #include "controller/heading.h"
 #include "controller/joint_speed_limits.h"
-#include "controller/solver/inertia.h"
-#include "controller/solver/kinematics.h"
 #include "controller/solver/solver_data.h"
 #include "controller/solver/support_polygon.h"
 #include "server/api/json_codec.h"
@@ -39,14 +38,8 @@ void PrintPivotBound(const FallController& c, const Eigen::Vector3d& p_W_rest, S
   const RobotState& st = c.state();
   const RobotModel& model = *c.model();
   SolverData data(model);
-  EnsureKinematics(model, data, st.q_rad, KinematicsDetail::kFull);
-  FallPredictorInput in;
-  in.p_W_com = st.p_W_com;
-  in.v_W_com = st.v_W_com;
-  in.I_W_com = RotateInertia(st.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
-  in.mass_kg = st.total_mass_kg;
-  in.p_W_origin = p_W_rest.head<2>();
-  in.fallen_com_height_m = c.params().fallen_com_height_fraction * p_W_rest.z();
+  const FallPredictorInput in =
+      PredictorInputFrom(st, model, data, p_W_rest, c.params().fallen_com_height_fraction);
   FallPredictor predictor;
   const double z = st.p_W_com.z();
   const double omega = std::sqrt(9.81 / z);
@@ -70,8 +63,7 @@ void PrintPivotBound(const FallController& c, const Eigen::Vector3d& p_W_rest, S
     std::printf("\n");
   }
   // The whole stance sole (the predictor picks the pivot) and the current polygon.
-  std::array<Eigen::Vector2d, 4> sole;
-  for (int i = 0; i < 4; ++i) sole[i] = st.sole_corners_W[Index(stance)][i].head<2>();
+  const std::array<Eigen::Vector2d, 4> sole = CornersXY(st.sole_corners_W[Index(stance)]);
   SupportPolygon poly;
   (void)poly.SetConvexHull(std::span<const Eigen::Vector2d>(sole.data(), 4));
   std::printf("#   the stance sole, pivot chosen by the predictor:");

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <span>
 
+#include "controller/fall/predictor_input.h"
 #include "controller/heading.h"
 #include "controller/solver/inertia.h"
 #include "controller/solver/inverse_kinematics.h"
@@ -78,15 +79,7 @@ struct FallController::Impl {
   // kinematics on the controller's own SolverData), not by the estimator every tick: only the
   // rare ticks that predict need it (docs/performance.md).
   FallPredictorInput PredictorInput() {
-    FallPredictorInput in;
-    in.p_W_com = state.p_W_com;
-    in.v_W_com = state.v_W_com;
-    EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);
-    in.I_W_com = RotateInertia(state.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
-    in.mass_kg = state.total_mass_kg;
-    in.p_W_origin = p_W_com_rest.head<2>();
-    in.fallen_com_height_m = params.fallen_com_height_fraction * p_W_com_rest.z();
-    return in;
+    return PredictorInputFrom(state, *model, data, p_W_com_rest, params.fallen_com_height_fraction);
   }
 
   // The point the fall toward `azimuth` turns about: the polygon's extreme point along f_d (the

@@ -10,9 +10,8 @@
 
 #include "controller/fall/fall_controller.h"
 #include "controller/fall/pivot_bound.h"
+#include "controller/fall/predictor_input.h"
 #include "controller/heading.h"
-#include "controller/solver/inertia.h"
-#include "controller/solver/kinematics.h"
 #include "controller/solver/solver_data.h"
 #include "server/sim/mujoco_world.h"
 #include "tests/scenarios/scenario_util.h"
@@ -194,14 +193,8 @@ TEST(PaperActuator, SingleSupportTriggerStateBoundsTheShapedFallAwayFromForward)
     outer_y = std::min(outer_y, k.y());
   EXPECT_LT(xi_y, outer_y - 0.015);
   SolverData data(*c.model());
-  EnsureKinematics(*c.model(), data, st.q_rad, KinematicsDetail::kFull);
-  FallPredictorInput in;
-  in.p_W_com = st.p_W_com;
-  in.v_W_com = st.v_W_com;
-  in.I_W_com = RotateInertia(st.R_W_torso.toRotationMatrix(), CentroidalInertia_T(data));
-  in.mass_kg = st.total_mass_kg;
-  in.p_W_origin = p_W_rest.head<2>();
-  in.fallen_com_height_m = c.params().fallen_com_height_fraction * p_W_rest.z();
+  const FallPredictorInput in =
+      PredictorInputFrom(st, *c.model(), data, p_W_rest, c.params().fallen_com_height_fraction);
   const FallPredictor predictor(c.params().predictor);
   double best = 1e9;
   int falls = 0;
