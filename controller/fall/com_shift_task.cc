@@ -75,10 +75,11 @@ Eigen::Matrix<double, 2, kNumCoords> ComShiftTask::ComJacobian(const SolverData&
 
 CoordVector ComShiftTask::Rates(const SolverData& data, Side stance, const ComShiftFeature& feature,
                                 const Eigen::Matrix<double, 6, kNumCoords>* J1,
-                                const Eigen::Isometry3d& X_G_A) const {
+                                const Eigen::Isometry3d& X_G_A, Trace* trace) const {
   const Eigen::Matrix<double, 2, kNumCoords> J = ComJacobian(data, stance, X_G_A.linear());
   const Eigen::Vector2d c_A = Com_A(data, stance, X_G_A);
-  Eigen::Vector2d v_d = config_.gain_1_s * (Target_A(feature, c_A) - c_A);
+  const Eigen::Vector2d target_A = Target_A(feature, c_A);
+  Eigen::Vector2d v_d = config_.gain_1_s * (target_A - c_A);
   const double speed = v_d.norm();
   if (speed > config_.max_speed_m_s) v_d *= config_.max_speed_m_s / speed;
   using Square = Eigen::Matrix<double, kNumCoords, kNumCoords>;
@@ -92,7 +93,9 @@ CoordVector ComShiftTask::Rates(const SolverData& data, Side stance, const ComSh
   const Eigen::Matrix<double, 2, kNumCoords> JN = J * N;
   const Eigen::Matrix2d A =
       JN * JN.transpose() + config_.damping_m * config_.damping_m * Eigen::Matrix2d::Identity();
-  return N * (JN.transpose() * A.ldlt().solve(v_d));
+  const CoordVector rates = N * (JN.transpose() * A.ldlt().solve(v_d));
+  if (trace) *trace = {c_A, target_A, v_d, J * rates};
+  return rates;
 }
 
 }  // namespace safefall

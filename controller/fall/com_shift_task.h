@@ -78,18 +78,27 @@ class ComShiftTask {
   static Eigen::Vector2d Com_A(const SolverData& data, Side stance,
                                const Eigen::Isometry3d& X_G_A = Eigen::Isometry3d::Identity());
 
+  // What Rates computed (diagnostics, in G): the CoM, its target, the asked CoM velocity after
+  // the speed cap [m/s], and the CoM velocity the returned rates give (J_c q̇) [m/s].
+  struct Trace {
+    Eigen::Vector2d c_A = Eigen::Vector2d::Zero();
+    Eigen::Vector2d target_A = Eigen::Vector2d::Zero();
+    Eigen::Vector2d v_d = Eigen::Vector2d::Zero();
+    Eigen::Vector2d v_achieved = Eigen::Vector2d::Zero();
+  };
+
+  // Coordinate rates (23 × 1) [rad/s] toward Target_A, the target and the CoM in G. `J1`
+  // (6 × 23) and `trace` may be null.
+  CoordVector Rates(const SolverData& data, Side stance, const ComShiftFeature& feature,
+                    const Eigen::Matrix<double, 6, kNumCoords>* J1,
+                    const Eigen::Isometry3d& X_G_A = Eigen::Isometry3d::Identity(),
+                    Trace* trace = nullptr) const;
+
+ private:
   // The x-y rows of the CoM Jacobian rooted at the stance foot, in G's axes (legs and arms; the
   // head's and, without use_arms, the arms' columns zero).
   Eigen::Matrix<double, 2, kNumCoords> ComJacobian(const SolverData& data, Side stance,
                                                    const Eigen::Matrix3d& R_G_A) const;
-
-  // Coordinate rates (23 × 1) [rad/s] toward Target_A, the target and the CoM in G. `J1`
-  // (6 × 23) may be null.
-  CoordVector Rates(const SolverData& data, Side stance, const ComShiftFeature& feature,
-                    const Eigen::Matrix<double, 6, kNumCoords>* J1,
-                    const Eigen::Isometry3d& X_G_A = Eigen::Isometry3d::Identity()) const;
-
- private:
   const RobotModel* model_;
   ComShiftTaskConfig config_;
 };

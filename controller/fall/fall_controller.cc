@@ -281,7 +281,9 @@ struct FallController::Impl {
           shift_in_ground
               ? Eigen::Isometry3d(X_W_shift.inverse() * state.X_W_foot[Index(shaping_stance)])
               : Eigen::Isometry3d::Identity();
-      CoordVector rates = com_shift.Rates(data, shaping_stance, com_shift_feature, &J1, X_G_A);
+      ComShiftTask::Trace trace;
+      CoordVector rates = com_shift.Rates(data, shaping_stance, com_shift_feature, &J1, X_G_A,
+                                          params.record_shaping_probe ? &trace : nullptr);
       CoordVector coords = CoordsFromJoints(*model, q);
       const CoordVector used = (coords - CoordsFromJoints(*model, q_cmd)) / dt_s;
       const double scale = InertiaShaper::SpeedScale(*model, rates, used);
@@ -291,13 +293,10 @@ struct FallController::Impl {
       probe.feature = com_shift_feature;
       probe.shift_scale = scale;
       if (params.record_shaping_probe) {
-        probe.com_cmd = ComShiftTask::Com_A(data, shaping_stance, X_G_A);
-        probe.target = com_shift.Target_A(com_shift_feature, probe.com_cmd);
-        Eigen::Vector2d v = com_shift.config().gain_1_s * (probe.target - probe.com_cmd);
-        if (v.norm() > com_shift.config().max_speed_m_s)
-          v *= com_shift.config().max_speed_m_s / v.norm();
-        probe.v_d = v;
-        probe.v_achieved = com_shift.ComJacobian(data, shaping_stance, X_G_A.linear()) * rates;
+        probe.com_cmd = trace.c_A;
+        probe.target = trace.target_A;
+        probe.v_d = trace.v_d;
+        probe.v_achieved = trace.v_achieved;
       }
       rates *= scale;
       coords += rates * dt_s;

@@ -37,8 +37,8 @@ struct FallControllerParams {
   SwingLegTaskConfig swing;
   InertiaShaperConfig shaper;
   ComShiftTaskConfig com_shift;
-  // Fill ShapingProbe's CoM fields (CoM, target, asked and achieved velocity: one more CoM and
-  // CoM-Jacobian evaluation per shaping tick) — diagnostics only (bench/shaping_probe).
+  // Fill ShapingProbe's CoM fields (CoM, target, asked and achieved velocity, from
+  // ComShiftTask::Rates' trace) — diagnostics only (bench/shaping_probe).
   bool record_shaping_probe = false;
   // Inertia shaping runs as the CoM shift (ComShiftTask) toward the target pivot and/or the
   // inertia task (InertiaShaper) in the primary task's null space.
