@@ -267,7 +267,15 @@ struct FallController::Impl {
       // servos follow), in the swing task's null space, else with the other foot held in the
       // stance ankle frame (J_{R−L} holds p_R − p_L in the torso axes, which turn with the torso:
       // the feet drifted 1.6 cm relative to each other over a 12 cm CoM shift, ComShiftTask test).
-      UpdateKinematics(*model, data, q, KinematicsDetail::kFramesAndCom);
+      // The stance ankle driven past its measured angle (ankle_cop_heel) does not follow its
+      // command: the shift plans from the angle it has (else the planned CoM ran 3.8 cm ahead
+      // of the body in 60 ms, test SingleSupportShiftPlansFromTheAnkleAngleTheFootHas).
+      JointVector q_kin = q;
+      if (ankle_cop_heel) {
+        const int j = shaping_stance == Side::kLeft ? kLAnklePitch : kRAnklePitch;
+        q_kin[j] = state.q_rad[j];
+      }
+      UpdateKinematics(*model, data, q_kin, KinematicsDetail::kFramesAndCom);
       Eigen::Matrix<double, 6, kNumCoords> J1 = Eigen::Matrix<double, 6, kNumCoords>::Zero();
       if (swing.active()) {
         J1 = swing.TaskJacobian(data);

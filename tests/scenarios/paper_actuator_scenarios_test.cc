@@ -217,8 +217,8 @@ TEST(PaperActuator, SingleSupportTriggerStateBoundsTheShapedFallAwayFromForward)
 // (4) Single support, shaping toward 45°: the CoM shift moves the CoM toward the right sole's
 // front-outer corner and the stance ankle pushes the CoP to the heel (the target is ahead of the
 // fall: FallControllerParams::shaping_ankle_offset_rad); the fall turns ≥ 35° toward the
-// diagonal from the unshaped fall and within the aim 45° ± 20° in both profiles (measured 62.8°
-// ideal, 47.9° nao_hardware; without the ankle 71.7° / 52.3°, ideal outside the aim; the e4
+// diagonal from the unshaped fall and within the aim 45° ± 20° in both profiles (measured 62.4°
+// ideal, 47.7° nao_hardware; without the ankle 71.7° / 52.3°, ideal outside the aim; the e4
 // sensitivity variants 52–80° / 48–83°, docs/reproduction.md).
 // The pivot bound of the previous test for 45°: 60.4° about the heel-outer corner.
 TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
@@ -230,6 +230,43 @@ TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
     EXPECT_LT(h, none - 35.0) << profile;
     EXPECT_NEAR(h, 45.0, 20.0) << profile;
   }
+}
+
+// (4) The CoM shift plans on the commanded angles, but the stance ankle does not follow them
+// while its pitch is driven toe-up past the measured angle (the CoP at the heel): the shift's
+// kinematics take that ankle at its measured angle, so the CoM it plans from is the one the
+// robot has. Over the first 60 ms of shaping toward 45° (ideal) the commanded CoM stays within
+// 2.5 cm of the measured one in the target frame G (measured 1.6 cm; 3.8 cm with the kinematics
+// at the commanded ankle angle, which put the commanded CoM ahead of the body).
+TEST(PaperActuator, SingleSupportShiftPlansFromTheAnkleAngleTheFootHas) {
+  const TrialRequest r = ShapedToward(SingleSupport("ideal", SupportAction::kNone), 45.0);
+  SimulationOptions options;
+  options.profile = r.profile;
+  options.controller = r.controller;
+  std::string message;
+  auto sim = Simulation::Create(options, &message);
+  ASSERT_TRUE(sim) << message;
+  FallControllerParams params = sim->controller().params();
+  params.record_shaping_probe = true;
+  sim->controller().SetParams(params);
+  ApiError error;
+  ASSERT_TRUE(sim->SetController(r.controller, &error)) << error.message;
+  ASSERT_TRUE(sim->Reset(r.pose, r.seed, &error)) << error.message;
+  sim->SetTrialMaxTime(r.max_time_s);
+  while (sim->time_s() + 1e-9 < r.push_delay_s) ASSERT_TRUE(sim->StepControl());
+  ASSERT_GT(sim->Push(r.push, &error), 0) << error.message;
+  const FallController& c = sim->controller();
+  for (int i = 0; i < 2000 && !c.shaping_probe().active; ++i) ASSERT_TRUE(sim->StepControl());
+  ASSERT_TRUE(c.shaping_probe().active);
+  const double t0_s = sim->time_s();
+  double worst_m = 0.0;
+  while (sim->time_s() < t0_s + 0.06) {
+    ASSERT_TRUE(sim->StepControl());
+    const ShapingProbe& p = c.shaping_probe();
+    const Eigen::Vector2d com_meas = (p.X_W_frame.inverse() * sim->world().RobotCom()).head<2>();
+    worst_m = std::max(worst_m, (p.com_cmd - com_meas).norm());
+  }
+  EXPECT_LT(worst_m, 0.025);
 }
 
 // (3) Shaping alone toward 45° under the forward push (paper Fig. 8 e–f: a diagonal fall): the
