@@ -156,6 +156,11 @@ struct FallController::Impl {
     in.default_prediction = predictor.Predict(in.current, in.predictor);
     in.target_heading_deg = config.target_heading_deg;
     in.objects = &objects;
+    if (params.predict_lift_motion) {
+      for (Side lifted : {Side::kLeft, Side::kRight})
+        in.lift_motion[Index(lifted)] =
+            swing.LiftMotion(state, q_cmd, lifted, data, params.lift_ik_iterations);
+    }
     EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);  // the planner's input
     // Desired fall direction for inertia shaping: the target, else the safest heading.
     std::optional<double> shaping_heading = config.target_heading_deg;

@@ -43,6 +43,10 @@ struct FallControllerParams {
   // Inertia shaping runs as the CoM shift (ComShiftTask) toward the target pivot and/or the
   // inertia task (InertiaShaper) in the primary task's null space.
   bool shaping_com_shift = true;
+  // A lift's prediction includes the reaction to its own motion (SwingLegTask::LiftMotion, the
+  // swing IK solved over this many iterations at the trigger).
+  bool predict_lift_motion = true;
+  int lift_ik_iterations = 6;
   bool shaping_inertia = true;
   // Without a swing, the stance ankle's pitch servo is driven this far toe-up past the measured
   // angle (beyond its torque limit, kp · 0.1 rad) to put the CoP at the heel when the target is

@@ -274,8 +274,22 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
     p.p_W_com = c;
     p.v_W_com = v;
   }
-  plan.prediction =
-      predictor_->Predict(stance, Shaped(in, p, OtherSide(swing), plan.shaping, true));
+  p = Shaped(in, p, OtherSide(swing), plan.shaping, true);
+  // The lift's own motion (the IK rolls the pelvis) turns the robot about the stance pivot
+  // (swing_reaction.h): predicted from the CoM state turned by it, on the sole spun about the
+  // pivot. Not with shaping: the CoM shift then moves the body instead of the IK's body task.
+  const InternalMotion& motion = in.lift_motion[Index(swing)];
+  if (config_.model_swing_reaction && motion.valid && !plan.shaping) {
+    const SwingPivot pivot =
+        SwingPivotOf(stance, search_predictor_.Predict(stance, p), predictor_->config().ground_z_m);
+    SwingReaction reaction = ComputeReaction(motion, pivot, p, config_.swing_spin_fraction);
+    reaction.dp_W_com.z() = 0.0;  // the fallen-height test stays on the measured CoM height
+    p = ApplySwingReaction(p, pivot, reaction);
+    std::array<Eigen::Vector2d, 4> spun;
+    for (int i = 0; i < 4; ++i) spun[i] = SpinAboutPivot(corners[i], pivot, reaction);
+    (void)stance.SetConvexHull(spun);
+  }
+  plan.prediction = predictor_->Predict(stance, p);
   plan.prediction.time_to_fall_s += config_.lift_unload_time_s;
   Finish(plan, in);
   StorePolygon(stance, plan);

@@ -44,6 +44,7 @@
 #include "controller/fall/avoid_object.h"
 #include "controller/fall/fall_config.h"
 #include "controller/fall/fall_predictor.h"
+#include "controller/fall/swing_reaction.h"
 #include "controller/solver/kinematics.h"
 #include "controller/solver/robot_model.h"
 #include "controller/solver/solver_data.h"
@@ -147,6 +148,9 @@ struct PlannerInput {
   std::optional<double> target_heading_deg;
   const std::vector<AvoidObject>* objects = nullptr;
   ShapingEffect shaping;  // valid: shaped candidates can be predicted
+  // What lifting each foot moves (SwingLegTask::LiftMotion), by swing side; invalid: not
+  // modelled.
+  std::array<InternalMotion, 2> lift_motion{};
 };
 
 // The best candidate of each action kind (fall_config.h PlanCandidate; status / viewer).

@@ -1,6 +1,7 @@
 #include "controller/fall/swing_leg_task.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -15,6 +16,8 @@ double Smooth(double s) {
 }
 
 double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+constexpr int kMaxLiftBodies = 64;  // LiftMotion's scratch (the NAO's tree has 26 bodies)
 
 }  // namespace
 
@@ -72,6 +75,46 @@ InverseKinematicsResult SwingLegTask::Update(const RobotState& state, double t_s
   target.X_S_torso = X_S_torso_;
   result = SolveInverseKinematics(*model_, data, target, config_.ik, q_cmd_rad);
   return result;
+}
+
+InternalMotion SwingLegTask::LiftMotion(const RobotState& state, const JointVector& q_cmd_rad,
+                                        Side swing, SolverData& data, int iterations) const {
+  const Side stance = OtherSide(swing);
+  const std::vector<KinematicBody>& tree = model_->KinematicTree();
+  const int n = static_cast<int>(tree.size());
+  // Each body's CoM in the stance ankle frame S, before (p0) and after the lift.
+  std::array<Eigen::Vector3d, kMaxLiftBodies> p0_S;
+  if (n > kMaxLiftBodies) return {};
+  auto BodyComs_S = [&](auto&& use) {
+    const Eigen::Isometry3d X_S_T = FootPose_T(data, stance).inverse();
+    for (int i = 0; i < n; ++i)
+      use(i, X_S_T * (data.p_T_body[i] + data.R_T_body[i] * tree[i].p_B_com));
+  };
+  JointVector q = q_cmd_rad;
+  UpdateKinematics(*model_, data, q, KinematicsDetail::kFramesAndCom);
+  BodyComs_S([&](int i, const Eigen::Vector3d& p) { p0_S[i] = p; });
+  Eigen::Isometry3d X_W_goal = state.X_W_foot[Index(swing)];
+  X_W_goal.translation().z() += config_.lift_height_m;
+  InverseKinematicsTarget target;
+  target.stance = stance;
+  target.X_S_swing = state.X_W_foot[Index(stance)].inverse() * X_W_goal;
+  target.control_body = true;
+  target.X_S_torso = TorsoInFoot(data, stance);
+  InverseKinematicsConfig ik = config_.ik;
+  ik.max_iterations = iterations;
+  (void)SolveInverseKinematics(*model_, data, target, ik, q);
+  UpdateKinematics(*model_, data, q, KinematicsDetail::kFramesAndCom);
+  const Eigen::Isometry3d& X_W_S = state.X_W_foot[Index(stance)];
+  InternalMotion out;
+  out.valid = true;
+  out.p_W_ref = X_W_S.translation();
+  BodyComs_S([&](int i, const Eigen::Vector3d& p1) {
+    const Eigen::Vector3d r = X_W_S.linear() * p0_S[i];  // p_i − a
+    const Eigen::Vector3d dp = X_W_S.linear() * (p1 - p0_S[i]);
+    out.D_W += tree[i].mass_kg * dp;
+    out.H_W += tree[i].mass_kg * r.cross(dp);
+  });
+  return out;
 }
 
 Eigen::Matrix<double, 6, kNumCoords> SwingLegTask::TaskJacobian(const SolverData& data) const {

@@ -12,6 +12,7 @@
 
 #include "controller/estimation/robot_state.h"
 #include "controller/fall/support_planner.h"
+#include "controller/fall/swing_reaction.h"
 #include "controller/solver/inverse_kinematics.h"
 #include "controller/solver/robot_model.h"
 #include "controller/solver/solver_data.h"
@@ -53,6 +54,13 @@ class SwingLegTask {
   Eigen::Matrix<double, 6, kNumCoords> TaskJacobian(const SolverData& data) const;
   // Swing ankle target in the world at time t_s.
   Eigen::Isometry3d Target_W(double t_s) const;
+  // What lifting `swing` moves, relative to the stance foot: this task's IK run from q_cmd_rad
+  // to the lifted foot (lift_height_m up in the world, the torso position held in the stance
+  // foot) over `iterations`, each body's displacement summed into an InternalMotion about the
+  // stance ankle (world axes). The DLS solution rolls the pelvis (both HipRolls) as it bends the
+  // swing leg (docs/controller.md *Lift prediction*).
+  InternalMotion LiftMotion(const RobotState& state, const JointVector& q_cmd_rad, Side swing,
+                            SolverData& data, int iterations) const;
 
  private:
   const RobotModel* model_;

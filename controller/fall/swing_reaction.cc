@@ -54,14 +54,23 @@ SwingPivot SwingPivotOf(const SupportPolygon& stance, const FallPrediction& pred
   return out;
 }
 
-SwingReaction ComputeSwingReaction(const SwingLegMass& leg, const SwingPivot& pivot,
-                                   const FallPredictorInput& in, const Eigen::Vector2d& dp_W_foot,
-                                   double spin_fraction) {
-  SwingReaction out;
-  if (!leg.valid || !pivot.valid || in.mass_kg <= 0.0) return out;
+InternalMotion SwingLegMotion(const SwingLegMass& leg, const Eigen::Vector2d& dp_W_foot) {
+  InternalMotion out;
+  if (!leg.valid) return out;
   const Eigen::Vector3d dp(dp_W_foot.x(), dp_W_foot.y(), 0.0);
-  // h = Σ m_i f_i (p_i − P) × Δp_foot.
-  const Eigen::Vector3d h = (leg.S_W + leg.moving_mass_kg * (leg.p_W_ankle0 - pivot.p_W)).cross(dp);
+  out.valid = true;
+  out.D_W = leg.moving_mass_kg * dp;
+  out.H_W = leg.S_W.cross(dp);
+  out.p_W_ref = leg.p_W_ankle0;
+  return out;
+}
+
+SwingReaction ComputeReaction(const InternalMotion& motion, const SwingPivot& pivot,
+                              const FallPredictorInput& in, double spin_fraction) {
+  SwingReaction out;
+  if (!motion.valid || !pivot.valid || in.mass_kg <= 0.0) return out;
+  // h = Σ m_i (p_i − P) × Δp_i = H + (a − P) × D.
+  const Eigen::Vector3d h = motion.H_W + (motion.p_W_ref - pivot.p_W).cross(motion.D_W);
   const Eigen::Vector3d r = in.p_W_com - pivot.p_W;
   const Eigen::Matrix3d I_P =
       in.I_W_com + in.mass_kg * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
@@ -79,8 +88,14 @@ SwingReaction ComputeSwingReaction(const SwingLegMass& leg, const SwingPivot& pi
   out.dtheta_W = dtheta;
   const double angle = dtheta.norm();
   if (angle > 1e-12) out.R_W = Eigen::AngleAxisd(angle, dtheta / angle).toRotationMatrix();
-  out.dp_W_com = (leg.moving_mass_kg / in.mass_kg) * dp;
+  out.dp_W_com = motion.D_W / in.mass_kg;
   return out;
+}
+
+SwingReaction ComputeSwingReaction(const SwingLegMass& leg, const SwingPivot& pivot,
+                                   const FallPredictorInput& in, const Eigen::Vector2d& dp_W_foot,
+                                   double spin_fraction) {
+  return ComputeReaction(SwingLegMotion(leg, dp_W_foot), pivot, in, spin_fraction);
 }
 
 FallPredictorInput ApplySwingReaction(const FallPredictorInput& in, const SwingPivot& pivot,

@@ -59,9 +59,27 @@ struct SwingReaction {
   Eigen::Vector3d dp_W_com = Eigen::Vector3d::Zero();  // CoM shift with the leg [m]
 };
 
-// The reaction of a swing of the foot by dp_W_foot (x, y) and yaw dyaw_rad, about `pivot`, on
-// the robot in state `in` (the CoM state at landing). `spin_fraction` scales the spin about the
-// vertical (1: no torsional friction).
+// A motion of the robot's bodies relative to the stance foot (world axes), as the reaction needs
+// it: D = Σ m_i Δp_i (M times the CoM's displacement) and H = Σ m_i (p_i − a) × Δp_i about the
+// point a, so that about any pivot P, h = H + (a − P) × D.
+struct InternalMotion {
+  bool valid = false;
+  Eigen::Vector3d D_W = Eigen::Vector3d::Zero();      // [kg·m]
+  Eigen::Vector3d H_W = Eigen::Vector3d::Zero();      // about p_W_ref [kg·m²]
+  Eigen::Vector3d p_W_ref = Eigen::Vector3d::Zero();  // a
+};
+
+// The swing leg of `leg` moving with its foot by dp_W_foot (x, y): H = S × Δp, D = m_f Δp about
+// a₀.
+InternalMotion SwingLegMotion(const SwingLegMass& leg, const Eigen::Vector2d& dp_W_foot);
+
+// The reaction of `motion` about `pivot` on the robot in state `in` (the CoM state when it
+// acts). `spin_fraction` scales the spin about the vertical (1: no torsional friction).
+SwingReaction ComputeReaction(const InternalMotion& motion, const SwingPivot& pivot,
+                              const FallPredictorInput& in, double spin_fraction);
+
+// The reaction of a swing of the foot by dp_W_foot (x, y), about `pivot`, on the robot in state
+// `in` (the CoM state at landing): ComputeReaction of SwingLegMotion.
 SwingReaction ComputeSwingReaction(const SwingLegMass& leg, const SwingPivot& pivot,
                                    const FallPredictorInput& in, const Eigen::Vector2d& dp_W_foot,
                                    double spin_fraction);

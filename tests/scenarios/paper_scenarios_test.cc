@@ -56,6 +56,29 @@ TEST(Scenario, B_LiftingAFootBendsTheFallToThatSide) {
   EXPECT_LE(HeadingDistanceDeg(*right.predicted_heading_deg, *right.fall_heading_deg), 15.0);
 }
 
+// A lift's prediction holds off the tuned force, forward and backward: the lift's IK rolls the
+// pelvis over the stance leg, and the reaction of that motion turns the robot toward the lifted
+// side (SwingLegTask::LiftMotion, swing_reaction.h). Pushes of 12, 18 and 24 N (1.4–2.8× the
+// toppling push) from behind and from the front, lift right: each prediction within 10° of the
+// fall (measured 3.4–7.8°; without the lift's motion 11.0–20.9°, the bend under-predicted).
+TEST(Scenario, LiftPredictionHoldsForwardAndBackward) {
+  for (double heading_deg : {0.0, 180.0}) {
+    for (double force_N : {12.0, 18.0, 24.0}) {
+      TrialRequest r = SteadyPush("stand", heading_deg, force_N);
+      r.push.height_m = 0.34;
+      r.controller.support_action = SupportAction::kLiftRight;
+      TrialResult result;
+      ApiError error;
+      ASSERT_TRUE(RunTrial(r, DefaultModelDir(), &result, &error)) << error.message;
+      ASSERT_TRUE(result.fell);
+      ASSERT_TRUE(result.predicted_heading_deg);
+      EXPECT_LE(HeadingDistanceDeg(*result.predicted_heading_deg, *result.fall_heading_deg), 10.0)
+          << heading_deg << "° " << force_N << " N: predicted " << *result.predicted_heading_deg
+          << ", fell " << *result.fall_heading_deg;
+    }
+  }
+}
+
 // (c) Inertia shaping toward 0° after the lift (steady force push): the CoM shift
 // (ComShiftTask) puts the CoM over the left sole's toe edge, so the robot falls forward instead
 // of over the stance foot's right edge: within 25° of forward (the experiment's aim; measured

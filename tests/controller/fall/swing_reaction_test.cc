@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "controller/fall/fall_controller.h"
+#include "controller/fall/swing_leg_task.h"
 #include "controller/heading.h"
 #include "controller/solver/inertia.h"
 #include "controller/solver/kinematics.h"
@@ -101,6 +102,43 @@ TEST(SwingReaction, AFootThrownForwardTipsABackwardFallFurtherBack) {
   EXPECT_LT(r.dtheta_W.y(), -0.5 / kDegPerRad);
   const FallPredictorInput after = ApplySwingReaction(s.in, pivot, r);
   EXPECT_LT(after.p_W_com.x() - r.dp_W_com.x(), s.in.p_W_com.x());
+}
+
+// Lifting the right foot (SwingLegTask::LiftMotion, the controller's own IK): the DLS solution
+// rolls the pelvis over the stance leg, so the CoM moves toward the stance (left) foot
+// relative to it and rises; about the left sole's front-inner corner (a forward fall after the
+// lift) the reaction turns the rest of the robot the other way, toward the lifted side — more
+// than the kinematic shift: the CoM ends on the right of where it was (measured 2.5 cm left and
+// 1.5 cm up kinematically; tilt 0.11 rad about +x, the CoM 0.6 cm right net).
+TEST(SwingReaction, LiftingAFootTurnsTheRobotTowardTheLiftedSide) {
+  const Standing s = StandingRobot();
+  ASSERT_TRUE(s.model);
+  SolverData data(*s.model);
+  const SwingLegTask task(*s.model, FallControllerParams{}.swing);
+  const InternalMotion m = task.LiftMotion(s.state, s.state.q_rad, Side::kRight, data, 6);
+  ASSERT_TRUE(m.valid);
+  const Eigen::Vector3d dc = m.D_W / s.in.mass_kg;
+  EXPECT_GT(dc.y(), 0.01);  // toward the stance foot
+  EXPECT_LT(dc.y(), 0.05);
+  EXPECT_GT(dc.z(), 0.005);  // the leg goes up
+  SwingPivot pivot;
+  pivot.valid = true;
+  double front_x = -1e9, inner_y = 1e9;
+  for (const Eigen::Vector3d& c : s.state.sole_corners_W[Index(Side::kLeft)]) {
+    front_x = std::max(front_x, c.x());
+    inner_y = std::min(inner_y, c.y());
+  }
+  pivot.p_W = {front_x, inner_y, 0.0};
+  const SwingReaction r = ComputeReaction(m, pivot, s.in, 1.0);
+  EXPECT_GT(r.dtheta_W.x(), 0.05);  // about +x: the top of the robot goes to −y (right)
+  EXPECT_LT(r.dtheta_W.x(), 0.2);
+  const FallPredictorInput after = ApplySwingReaction(s.in, pivot, r);
+  EXPECT_LT(after.p_W_com.y(), s.in.p_W_com.y());
+  // The leg model of a step is the same reaction: a swing leg moving with its foot.
+  const InternalMotion leg = SwingLegMotion(s.left, {0.1, 0.0});
+  const SwingReaction a = ComputeReaction(leg, pivot, s.in, 1.0);
+  const SwingReaction b = ComputeSwingReaction(s.left, pivot, s.in, {0.1, 0.0}, 1.0);
+  EXPECT_TRUE(a.dtheta_W.isApprox(b.dtheta_W));
 }
 
 }  // namespace
