@@ -83,8 +83,11 @@ TEST(Avoidance, ALayoutTheStandingRobotTouchesIsDrawnAgain) {
 // (0.625), no control 0; lift |pred − meas| median 6.9° over 33 lift trials; step median 14.3°
 // over 38 step trials. Without the swing leg's reaction in the step prediction (SwingReaction)
 // auto avoided 8 of 16 (0.50) and the step median was 18.2° (37 trials): both step floors below
-// fail without it. Before the edge-hinge rule (FallPredictor) the lift median was 13.3°. The
-// issue's 95 % aim is not met yet (docs/controller.md, "Avoidance benchmark").
+// fail without it. Before the edge-hinge rule (FallPredictor) the lift median was 13.3°. With
+// the lift's own reaction in its prediction (SwingLegTask::LiftMotion): 15 avoidable, auto 10
+// (0.667), lift median 5.5° (was 6.9°; 26 of 33 within 15°, was 22), step median 13.6°; the lift
+// floor moved 11° -> 8°. The issue's 95 % aim is not met yet (docs/controller.md, "Avoidance
+// benchmark").
 TEST(Avoidance, QuickRunMeetsItsFloor) {
   AvoidanceSpec spec;
   spec.cases = 30;
@@ -103,7 +106,7 @@ TEST(Avoidance, QuickRunMeetsItsFloor) {
   std::vector<double> lift = s.lift_errors_deg;
   ASSERT_GE(lift.size(), 15u);
   std::nth_element(lift.begin(), lift.begin() + lift.size() / 2, lift.end());
-  EXPECT_LE(lift[lift.size() / 2], 11.0) << "median lift |predicted - measured| [deg]";
+  EXPECT_LE(lift[lift.size() / 2], 8.0) << "median lift |predicted - measured| [deg]";
   std::vector<double> step = s.step_errors_deg;
   ASSERT_GE(step.size(), 20u);
   std::nth_element(step.begin(), step.begin() + step.size() / 2, step.end());
