@@ -10,6 +10,15 @@ namespace {
 
 double FilterGain(double dt_s, double tau_s) { return dt_s <= 0.0 ? 1.0 : dt_s / (dt_s + tau_s); }
 
+// The sole corners of one foot in the torso frame.
+std::array<Eigen::Vector3d, 4> SoleCorners_T(const SolverData& data, const RobotModel& model,
+                                             Side s) {
+  const Eigen::Isometry3d& X_T_A = FootPose_T(data, s);
+  std::array<Eigen::Vector3d, 4> c;
+  for (int i = 0; i < 4; ++i) c[i] = X_T_A * model.Sole(s).corners_A[i];
+  return c;
+}
+
 }  // namespace
 
 ImuFsrEstimator::ImuFsrEstimator(std::shared_ptr<const RobotModel> model,
@@ -23,6 +32,7 @@ void ImuFsrEstimator::Reset(const SensorFrame& sensors, const GroundTruth* truth
   yaw_.Reset();
   qdot_filtered_ = {};
   v_W_torso_filtered_.setZero();
+  v_T_contact_filtered_.setZero();
   writer_.Reset();
   Update(sensors, truth, out);
 }
@@ -115,8 +125,22 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
   anchor_feature_ = feature;
 
   const double k = FilterGain(dt, config_.velocity_filter_tau_s);
+  // The contact point C in the torso frame (its orientation): it moves there with the joints only.
+  const Side anchor = side == 0 ? Side::kLeft : Side::kRight;
+  const Eigen::Vector3d p_T_C = point_of(SoleCorners_T(data, model, anchor), feature);
   if (dt > 0.0) {
-    v_W_torso_filtered_ += k * ((p_W_T - last_p_W_torso_) / dt - v_W_torso_filtered_);
+    if (config_.velocity_from_gyro) {
+      // Eq. 10 differentiated with C fixed on the floor: v_T = ω × (p_T − p_C) − R_W_T ṗ_T_C.
+      // The gyro's ω has no lag; only C's motion in the torso frame (the joints, small while
+      // the servos hold) is differenced and low-passed. Differencing the torso position itself
+      // lagged and under-read the push's velocity at 30 Hz (docs/controller.md *Trigger at 30 Hz*).
+      const Eigen::Vector3d p_T_C_last = point_of(last_corners_T_[side], feature);
+      v_T_contact_filtered_ += k * ((p_T_C - p_T_C_last) / dt - v_T_contact_filtered_);
+      const Eigen::Vector3d omega_W = R_W_T * sensors.gyro_T_rad_s;
+      v_W_torso_filtered_ = omega_W.cross(-(R_W_T * p_T_C)) - R_W_T * v_T_contact_filtered_;
+    } else {
+      v_W_torso_filtered_ += k * ((p_W_T - last_p_W_torso_) / dt - v_W_torso_filtered_);
+    }
     for (int j = 0; j < kNumJoints; ++j) {
       const double rate =
           sensors.has_qdot ? sensors.qdot_rad_s[j] : (sensors.q_rad[j] - last_q_rad_[j]) / dt;
@@ -124,6 +148,8 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
     }
   }
   last_q_rad_ = sensors.q_rad;
+  last_corners_T_[0] = SoleCorners_T(data, model, Side::kLeft);
+  last_corners_T_[1] = SoleCorners_T(data, model, Side::kRight);
   last_p_W_torso_ = p_W_T;
   in.base.p_W_torso = p_W_T;
   in.base.R_W_torso = R_W_T;

@@ -7,11 +7,15 @@
 // paper's edge/vertex rule (fsr_contact.h); where the rule says nothing (no FSR ON: the sole pivots
 // outside the sensors; three ON) from the sole's lowest points in the IMU attitude. Velocities by
 // first-order low-pass filtered finite differences (joint velocities measured where the backend has
-// them). The estimator of the `nao_hardware` profile and the only one a real robot can run.
+// them); the torso's velocity from the gyro about the fixed contact point, ω × (p_T − p_C), plus
+// C's joint-driven motion in the torso frame, differenced (the rotation, most of a fall's speed,
+// without a lag). The estimator of the `nao_hardware` profile and the only one a real robot can
+// run.
 //
 // Reads:   SensorFrame (never GroundTruth). Writes: RobotState. Params: ImuFsrEstimatorConfig.
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "controller/estimation/estimator.h"
@@ -26,8 +30,11 @@ struct ImuFsrEstimatorConfig {
   double flat_tolerance_m = 0.003;      // sole corners within this height: foot flat (C = centre)
   double edge_tolerance_m = 0.003;      // two lowest corners within this: edge contact
   double velocity_filter_tau_s = 0.02;  // low-pass time constant of finite-difference rates
-  double anchor_switch_ratio = 1.5;     // the other foot must carry this × more to become anchor
-  bool contact_from_fsr = true;         // the paper's FSR edge/vertex rule; false: geometry only
+  // Torso velocity from the gyro about the fixed contact point C (plus C's joint-driven motion in
+  // the torso frame, differenced); false: the estimated torso position differenced.
+  bool velocity_from_gyro = true;
+  double anchor_switch_ratio = 1.5;  // the other foot must carry this × more to become anchor
+  bool contact_from_fsr = true;      // the paper's FSR edge/vertex rule; false: geometry only
   FsrContactRule fsr_rule;
   double yaw_hold_min_force_N = 10.0;  // a flat anchor foot this loaded holds the yaw (GyroYaw)
 };
@@ -54,7 +61,9 @@ class ImuFsrEstimator final : public Estimator {
   JointVector qdot_filtered_{};
   Eigen::Vector3d last_p_W_torso_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_W_torso_filtered_ = Eigen::Vector3d::Zero();
-  int anchor_side_ = -1;     // Side index of the anchor foot
+  Eigen::Vector3d v_T_contact_filtered_ = Eigen::Vector3d::Zero();  // ṗ_T_C, low-passed
+  std::array<std::array<Eigen::Vector3d, 4>, 2> last_corners_T_{};  // sole corners, torso frame
+  int anchor_side_ = -1;                                            // Side index of the anchor foot
   int anchor_feature_ = -1;  // 0..3 vertex, 4..7 edge (i, i+1), 8 flat centre
   Eigen::Vector2d p_W_anchor_ = Eigen::Vector2d::Zero();
 };
