@@ -14,6 +14,7 @@ FallTrigger FallDetector::Update(const RobotState& state) {
   }
   if (!config_.use_capture_point || state.support_polygon_size == 0) {
     cp_outside_since_s_ = -1.0;
+    last_margin_time_s_ = -1.0;
     return FallTrigger::kNone;
   }
   SupportPolygon polygon;
@@ -24,8 +25,22 @@ FallTrigger FallDetector::Update(const RobotState& state) {
   const Eigen::Vector2d away = xi - polygon.ClosestBoundaryPoint(xi);
   const double outward_speed =
       away.norm() > 0.0 ? state.v_W_com.head<2>().dot(away.normalized()) : 0.0;
+  const double last_margin_m = last_margin_m_, last_time_s = last_margin_time_s_;
+  last_margin_m_ = capture_margin_m_;
+  last_margin_time_s_ = state.time_s;
   if (capture_margin_m_ < -config_.cp_margin_m && outward_speed > config_.min_outward_speed_m_s) {
-    if (cp_outside_since_s_ < 0.0) cp_outside_since_s_ = state.time_s;
+    if (cp_outside_since_s_ < 0.0) {
+      // When ξ left the polygon: between the last tick (inside) and this one, interpolated on
+      // the margin. At 1 kHz that is this tick to within 1 ms; at 30 Hz it counts the time ξ
+      // has been out since the crossing, where taking this tick as the start cost a whole tick
+      // (33 ms) for a 5 ms debounce (docs/controller.md *Trigger at 30 Hz*).
+      cp_outside_since_s_ = state.time_s;
+      const double inside_m = last_margin_m + config_.cp_margin_m;
+      const double outside_m = -(capture_margin_m_ + config_.cp_margin_m);
+      if (last_time_s >= 0.0 && inside_m >= 0.0 && inside_m + outside_m > 0.0) {
+        cp_outside_since_s_ -= (state.time_s - last_time_s) * outside_m / (inside_m + outside_m);
+      }
+    }
     if (state.time_s - cp_outside_since_s_ + 1e-9 >= config_.cp_debounce_s)
       return FallTrigger::kCapturePoint;
   } else {

@@ -5,7 +5,8 @@
 // Two criteria, either triggers:
 //   lean:          torso lean from vertical above trigger_lean_rad and still growing;
 //   capture point: the capture point ξ (RobotState) at least cp_margin_m outside the support
-//                  polygon, the CoM moving away from the polygon, for cp_debounce_s in a row.
+//                  polygon, the CoM moving away from the polygon, for cp_debounce_s in a row
+//                  (counted from the crossing, interpolated between the last tick and this one).
 // The capture-point criterion is a candidate only: ConfirmTipping() then requires (a) the
 // rigid-body pendulum of the FallPredictor to reach the floor from the current state (a rigid
 // tilt whose energy is below the barrier swings back) and (b) the FSR CoP to sit at the pivot:
@@ -52,7 +53,10 @@ class FallDetector {
   explicit FallDetector(const FallDetectorConfig& config = {}) : config_(config) {}
   void SetConfig(const FallDetectorConfig& config) { config_ = config; }
   const FallDetectorConfig& config() const { return config_; }
-  void Reset() { cp_outside_since_s_ = -1.0; }
+  void Reset() {
+    cp_outside_since_s_ = -1.0;
+    last_margin_time_s_ = -1.0;
+  }
   // One tick; returns which criterion fired (kNone: still balancing).
   FallTrigger Update(const RobotState& state);
   // Confirmation of a kCapturePoint candidate with the pendulum prediction on the current polygon.
@@ -63,7 +67,9 @@ class FallDetector {
 
  private:
   FallDetectorConfig config_;
-  double cp_outside_since_s_ = -1.0;
+  double cp_outside_since_s_ = -1.0;  // when ξ left the polygon (interpolated between ticks)
+  double last_margin_m_ = 0.0;        // the margin at the last capture-point check …
+  double last_margin_time_s_ = -1.0;  // … and its time (-1: none)
   double capture_margin_m_ = 0.0;
 };
 
