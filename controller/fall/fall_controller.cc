@@ -1,7 +1,8 @@
 // FallController: the state machine balancing → falling → acting → fallen (paper §II, §V).
 //   balancing: hold the reset pose; the Estimator fills RobotState; the FallDetector watches.
 //   falling:   the tick the fall became certain: predict the default fall (FallPredictor), plan
-//              the support action (SupportPlanner), publish the predictions.
+//              the support action (SupportPlanner), publish the predictions; with an action
+//              the same tick goes on to acting (its first command), else the phase stays.
 //   acting:    execute the swing-leg task (SwingLegTask, IK Eq. 5–8) and/or inertia shaping
 //              (InertiaShaper, J_I Eq. 9) in the null space of the swing-leg task, rate-limited
 //              to the joint speed limits at the control period.
@@ -254,6 +255,15 @@ struct FallController::Impl {
     status.shaping_used = shaping_azimuth.has_value();
   }
 
+  // Starts the planned action, if any (a support change or shaping): balancing → acting.
+  void StartAction(double dt_s) {
+    if (plan.action == SupportAction::kNone && !shaping_azimuth) return;
+    swing.Start(plan, state, q_cmd, data, state.time_s);
+    swing.set_control_body(!(shaping_azimuth && params.shaping_com_shift));
+    status.phase = FallPhase::kActing;
+    Act(dt_s);
+  }
+
   Side StanceSide() const {
     if (swing.active()) return swing.stance();
     if (state.foot_loaded[0] != state.foot_loaded[1])
@@ -471,18 +481,14 @@ void FallController::Update(const SensorFrame& sensors, const GroundTruth* truth
         s.last_trigger = trigger;
         s.status.phase = FallPhase::kFalling;
         s.OnTrigger();
+        // The plan's first command goes out on the trigger tick itself: at 30 Hz waiting for
+        // the next tick cost 33 ms of the fall (docs/controller.md *Trigger at 30 Hz*).
+        s.StartAction(dt);
       }
       break;
     }
-    case FallPhase::kFalling: {
-      if (s.plan.action != SupportAction::kNone || s.shaping_azimuth) {
-        s.swing.Start(s.plan, s.state, s.q_cmd, s.data, s.state.time_s);
-        s.swing.set_control_body(!(s.shaping_azimuth && s.params.shaping_com_shift));
-        s.status.phase = FallPhase::kActing;
-        s.Act(dt);
-      }
+    case FallPhase::kFalling:  // no action (none without shaping): nothing to start
       break;
-    }
     case FallPhase::kActing:
       s.Act(dt);
       break;

@@ -37,7 +37,9 @@ bool ControlLoop::Control() {
 // The one emitter of the phase events.
 void ControlLoop::OnPhaseChange(FallPhase phase) {
   const double t_s = sensors_.time_s;
-  if (phase == FallPhase::kFalling) {
+  // A trigger with an action goes from balancing to acting in one tick (FallController).
+  if (phase == FallPhase::kFalling ||
+      (last_phase_ == FallPhase::kBalancing && phase == FallPhase::kActing)) {
     Emit(t_s, "fall_detected");
     const FallStatus& status = controller_.status();
     if (status.no_safe_action && status.clearance_m) {

@@ -108,7 +108,9 @@ bool RunOnFakeNao(testing::FakeNaoRig& rig, const TrialRequest& request, RobotRu
       pushed = true;
     }
     if (status.phase != last_phase) {
-      if (status.phase == FallPhase::kFalling) {
+      // A trigger with an action goes from balancing to acting in one tick.
+      if (status.phase == FallPhase::kFalling ||
+          (last_phase == FallPhase::kBalancing && status.phase == FallPhase::kActing)) {
         trial.AddEvent(t, "fall_detected");
         if (request.push.release_on_trigger && !released) {
           rig.Control({{"op", "push_end"}});
