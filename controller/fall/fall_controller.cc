@@ -112,6 +112,7 @@ struct FallController::Impl {
                                const Eigen::Vector2d& u_W_fall) {
     ShapingEffect e;
     e.valid = true;
+    e.moves_com = params.shaping_com_shift;
     e.azimuth_rad = azimuth_rad;
     const Eigen::Matrix3d R_W_T = state.R_W_torso.toRotationMatrix();
     const double k = std::max(params.shaper.gain_1_s, 1e-3);
@@ -157,10 +158,16 @@ struct FallController::Impl {
     in.default_prediction = predictor.Predict(in.current, in.predictor);
     in.target_heading_deg = config.target_heading_deg;
     in.objects = &objects;
-    if (params.predict_lift_motion) {
-      for (Side lifted : {Side::kLeft, Side::kRight})
-        in.lift_motion[Index(lifted)] =
-            swing.LiftMotion(state, q_cmd, lifted, data, params.lift_ik_iterations);
+    // The lifts the planner will predict without a CoM shift (PlanLift) get their own motion.
+    if (params.predict_lift_motion && !(config.inertia_shaping && params.shaping_com_shift)) {
+      const SupportAction a = config.support_action;
+      for (Side lifted : {Side::kLeft, Side::kRight}) {
+        const SupportAction lift =
+            lifted == Side::kLeft ? SupportAction::kLiftLeft : SupportAction::kLiftRight;
+        if (a == SupportAction::kAuto || a == lift)
+          in.lift_motion[Index(lifted)] =
+              swing.LiftMotion(state, q_cmd, lifted, data, params.lift_ik_iterations);
+      }
     }
     EnsureKinematics(*model, data, state.q_rad, KinematicsDetail::kFull);  // the planner's input
     // Desired fall direction for inertia shaping: the target, else the safest heading.

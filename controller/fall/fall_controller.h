@@ -69,12 +69,14 @@ struct ShapingProbe {
   bool active = false;
   Side stance = Side::kLeft;
   Eigen::Isometry3d X_W_frame = Eigen::Isometry3d::Identity();  // the target frame at the trigger
-  ComShiftFeature feature;                            // in the target frame (G, or A with a swing)
-  Eigen::Vector2d target = Eigen::Vector2d::Zero();   // the shift's target, same frame
-  Eigen::Vector2d com_cmd = Eigen::Vector2d::Zero();  // the CoM at the commanded angles, same
-  Eigen::Vector2d v_d = Eigen::Vector2d::Zero();      // asked CoM velocity (after the cap) [m/s]
-  double shift_scale = 1.0;                           // SpeedScale applied to the shift's rates
-  double inertia_scale = 1.0;  // SpeedScale applied to the inertia task's rates
+  ComShiftFeature feature;                           // in the target frame (G, or A with a swing)
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();  // the shift's target, same frame
+  // The CoM the shift plans from: at the commanded angles, the stance ankle at its measured
+  // angle while the ankle rule drives it past (FallControllerParams::shaping_ankle_offset_rad).
+  Eigen::Vector2d com_cmd = Eigen::Vector2d::Zero();
+  Eigen::Vector2d v_d = Eigen::Vector2d::Zero();  // asked CoM velocity (after the cap) [m/s]
+  double shift_scale = 1.0;                       // SpeedScale applied to the shift's rates
+  double inertia_scale = 1.0;                     // SpeedScale applied to the inertia task's rates
   // The shift's rates before scaling, as the CoM velocity they give (J_c q̇) [m/s]: the IK's
   // residual is |v_d − achieved|.
   Eigen::Vector2d v_achieved = Eigen::Vector2d::Zero();

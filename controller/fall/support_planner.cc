@@ -277,9 +277,11 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
   p = Shaped(in, p, OtherSide(swing), plan.shaping, true);
   // The lift's own motion (the IK rolls the pelvis) turns the robot about the stance pivot
   // (swing_reaction.h): predicted from the CoM state turned by it, on the sole spun about the
-  // pivot. Not with shaping: the CoM shift then moves the body instead of the IK's body task.
+  // pivot, the whole motion at once after the unload time (the ramp lasts lift_time_s, 0.12 s;
+  // the pelvis has rolled most of the way by 0.08 s). Not while the CoM shift runs: it then
+  // moves the body instead of the IK's body task.
   const InternalMotion& motion = in.lift_motion[Index(swing)];
-  if (config_.model_swing_reaction && motion.valid && !plan.shaping) {
+  if (config_.model_swing_reaction && motion.valid && !(plan.shaping && in.shaping.moves_com)) {
     const SwingPivot pivot =
         SwingPivotOf(stance, search_predictor_.Predict(stance, p), predictor_->config().ground_z_m);
     SwingReaction reaction = ComputeReaction(motion, pivot, p, config_.swing_spin_fraction);

@@ -133,7 +133,8 @@ struct SupportPlan {
 // What inertia shaping will do (computed once at the trigger by the controller).
 struct ShapingEffect {
   bool valid = false;
-  double azimuth_rad = 0.0;                   // desired fall direction (world)
+  bool moves_com = true;     // the CoM shift runs (it replaces the swing IK's body task)
+  double azimuth_rad = 0.0;  // desired fall direction (world)
   std::array<Eigen::Vector3d, 2> dp_W_com{};  // CoM shift, left / right foot as stance, on the
                                               // current polygon (no swing)
   std::array<Eigen::Vector3d, 2> dp_W_com_swing{};    // … on the stance sole (a lift, a step)

@@ -17,7 +17,7 @@ double Smooth(double s) {
 
 double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-constexpr int kMaxLiftBodies = 64;  // LiftMotion's scratch (the NAO's tree has 26 bodies)
+constexpr int kMaxLiftBodies = 64;  // LiftMotion's scratch (the NAO model has 25 bodies)
 
 }  // namespace
 
@@ -77,22 +77,38 @@ InverseKinematicsResult SwingLegTask::Update(const RobotState& state, double t_s
   return result;
 }
 
-InternalMotion SwingLegTask::LiftMotion(const RobotState& state, const JointVector& q_cmd_rad,
-                                        Side swing, SolverData& data, int iterations) const {
-  const Side stance = OtherSide(swing);
-  const std::vector<KinematicBody>& tree = model_->KinematicTree();
+InternalMotion SwingLegTask::MotionBetween(const RobotModel& model, SolverData& data,
+                                           const JointVector& q0_rad, const JointVector& q1_rad,
+                                           Side stance, const Eigen::Isometry3d& X_W_stance) {
+  const std::vector<KinematicBody>& tree = model.KinematicTree();
   const int n = static_cast<int>(tree.size());
-  // Each body's CoM in the stance ankle frame S, before (p0) and after the lift.
-  std::array<Eigen::Vector3d, kMaxLiftBodies> p0_S;
   if (n > kMaxLiftBodies) return {};
-  auto BodyComs_S = [&](auto&& use) {
+  // Each body's CoM in the stance ankle frame S, at q0 and at q1.
+  std::array<Eigen::Vector3d, kMaxLiftBodies> p0_S;
+  auto BodyComs_S = [&](const JointVector& q, auto&& use) {
+    UpdateKinematics(model, data, q, KinematicsDetail::kFramesAndCom);
     const Eigen::Isometry3d X_S_T = FootPose_T(data, stance).inverse();
     for (int i = 0; i < n; ++i)
       use(i, X_S_T * (data.p_T_body[i] + data.R_T_body[i] * tree[i].p_B_com));
   };
+  BodyComs_S(q0_rad, [&](int i, const Eigen::Vector3d& p) { p0_S[i] = p; });
+  InternalMotion out;
+  out.valid = true;
+  out.p_W_ref = X_W_stance.translation();
+  BodyComs_S(q1_rad, [&](int i, const Eigen::Vector3d& p1) {
+    const Eigen::Vector3d r = X_W_stance.linear() * p0_S[i];  // p_i − a
+    const Eigen::Vector3d dp = X_W_stance.linear() * (p1 - p0_S[i]);
+    out.D_W += tree[i].mass_kg * dp;
+    out.H_W += tree[i].mass_kg * r.cross(dp);
+  });
+  return out;
+}
+
+InternalMotion SwingLegTask::LiftMotion(const RobotState& state, const JointVector& q_cmd_rad,
+                                        Side swing, SolverData& data, int iterations) const {
+  const Side stance = OtherSide(swing);
   JointVector q = q_cmd_rad;
-  UpdateKinematics(*model_, data, q, KinematicsDetail::kFramesAndCom);
-  BodyComs_S([&](int i, const Eigen::Vector3d& p) { p0_S[i] = p; });
+  UpdateKinematics(*model_, data, q, KinematicsDetail::kLegFrames);
   Eigen::Isometry3d X_W_goal = state.X_W_foot[Index(swing)];
   X_W_goal.translation().z() += config_.lift_height_m;
   InverseKinematicsTarget target;
@@ -101,20 +117,9 @@ InternalMotion SwingLegTask::LiftMotion(const RobotState& state, const JointVect
   target.control_body = true;
   target.X_S_torso = TorsoInFoot(data, stance);
   InverseKinematicsConfig ik = config_.ik;
-  ik.max_iterations = iterations;
+  ik.max_iterations = std::max(iterations, 1);
   (void)SolveInverseKinematics(*model_, data, target, ik, q);
-  UpdateKinematics(*model_, data, q, KinematicsDetail::kFramesAndCom);
-  const Eigen::Isometry3d& X_W_S = state.X_W_foot[Index(stance)];
-  InternalMotion out;
-  out.valid = true;
-  out.p_W_ref = X_W_S.translation();
-  BodyComs_S([&](int i, const Eigen::Vector3d& p1) {
-    const Eigen::Vector3d r = X_W_S.linear() * p0_S[i];  // p_i − a
-    const Eigen::Vector3d dp = X_W_S.linear() * (p1 - p0_S[i]);
-    out.D_W += tree[i].mass_kg * dp;
-    out.H_W += tree[i].mass_kg * r.cross(dp);
-  });
-  return out;
+  return MotionBetween(*model_, data, q_cmd_rad, q, stance, state.X_W_foot[Index(stance)]);
 }
 
 Eigen::Matrix<double, 6, kNumCoords> SwingLegTask::TaskJacobian(const SolverData& data) const {

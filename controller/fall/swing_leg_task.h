@@ -58,9 +58,17 @@ class SwingLegTask {
   // to the lifted foot (lift_height_m up in the world, the torso position held in the stance
   // foot) over `iterations`, each body's displacement summed into an InternalMotion about the
   // stance ankle (world axes). The DLS solution rolls the pelvis (both HipRolls) as it bends the
-  // swing leg (docs/controller.md *Lift prediction*).
+  // swing leg (docs/controller.md *Lift reaction*). `iterations` is a cap (the IK stops at its
+  // tolerance; a 4 cm lift from standing converges in 3). Leaves `data` at the lifted pose
+  // (KinematicsDetail::kFramesAndCom). Invalid (no motion) for a tree of more than 64 bodies
+  // (the NAO model has 25).
   InternalMotion LiftMotion(const RobotState& state, const JointVector& q_cmd_rad, Side swing,
                             SolverData& data, int iterations) const;
+  // The motion from q0_rad to q1_rad relative to the `stance` foot at X_W_stance, as an
+  // InternalMotion about that ankle (world axes). Leaves `data` at q1_rad (kFramesAndCom).
+  static InternalMotion MotionBetween(const RobotModel& model, SolverData& data,
+                                      const JointVector& q0_rad, const JointVector& q1_rad,
+                                      Side stance, const Eigen::Isometry3d& X_W_stance);
 
  private:
   const RobotModel* model_;

@@ -1,5 +1,9 @@
-// SwingReaction: what a step's swing does to the rest of the robot (docs/controller.md,
-// SupportPlanner *Swing reaction*).
+// SwingReaction: what a step's swing, or a lift's motion, does to the rest of the robot
+// (docs/controller.md, SupportPlanner *Swing reaction*, *Lift reaction*).
+//
+// Any internal motion enters as D = Σ m_i Δp_i and H = Σ m_i (p_i − a) × Δp_i about a point a
+// (InternalMotion): a step's swing leg by the leg model below (SwingLegMotion), a lift by its
+// IK's whole-body motion (SwingLegTask::LiftMotion).
 //
 // While the swing leg moves, the internal forces leave the angular momentum about the stance
 // pivot P unchanged (gravity acts on the whole robot and is integrated by the FallPredictor):

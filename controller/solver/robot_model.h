@@ -85,7 +85,7 @@ struct SoleRectangle {
 // given hinge angles: its frame B relative to the parent frame P at the hinge's reference angle,
 // its hinge (axis and anchor in B), and its mass properties (inertial frame I in B).
 struct KinematicBody {
-  int mj_body = -1;  // MuJoCo body id (SolverData's per-body arrays are indexed by it)
+  int mj_body = -1;  // MuJoCo body id (SolverData's subtree_* arrays are indexed by it)
   int parent = -1;   // index of the parent in RobotModel::KinematicTree(); -1 for the torso
   Eigen::Matrix3d R_P_B = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_P_B = Eigen::Vector3d::Zero();

@@ -86,8 +86,8 @@ TEST(Avoidance, ALayoutTheStandingRobotTouchesIsDrawnAgain) {
 // fail without it. Before the edge-hinge rule (FallPredictor) the lift median was 13.3°. With
 // the lift's own reaction in its prediction (SwingLegTask::LiftMotion): 15 avoidable, auto 10
 // (0.667), lift median 5.5° (was 6.9°; 26 of 33 within 15°, was 22), step median 13.6°; the lift
-// floor moved 11° -> 8°. The issue's 95 % aim is not met yet (docs/controller.md, "Avoidance
-// benchmark").
+// floor moved 11° -> 6.2° (fails without it). The issue's 95 % aim is not met yet
+// (docs/controller.md, "Avoidance benchmark").
 TEST(Avoidance, QuickRunMeetsItsFloor) {
   AvoidanceSpec spec;
   spec.cases = 30;
@@ -106,7 +106,7 @@ TEST(Avoidance, QuickRunMeetsItsFloor) {
   std::vector<double> lift = s.lift_errors_deg;
   ASSERT_GE(lift.size(), 15u);
   std::nth_element(lift.begin(), lift.begin() + lift.size() / 2, lift.end());
-  EXPECT_LE(lift[lift.size() / 2], 8.0) << "median lift |predicted - measured| [deg]";
+  EXPECT_LE(lift[lift.size() / 2], 6.2) << "median lift |predicted - measured| [deg]";
   std::vector<double> step = s.step_errors_deg;
   ASSERT_GE(step.size(), 20u);
   std::nth_element(step.begin(), step.begin() + step.size() / 2, step.end());

@@ -237,7 +237,9 @@ TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
 // kinematics take that ankle at its measured angle, so the CoM it plans from is the one the
 // robot has. Over the first 60 ms of shaping toward 45° (ideal) the commanded CoM stays within
 // 2.5 cm of the measured one in the target frame G (measured 1.6 cm; 3.8 cm with the kinematics
-// at the commanded ankle angle, which put the commanded CoM ahead of the body).
+// at the commanded ankle angle, which put the commanded CoM ahead of the body). Part of that is
+// by construction (the planned CoM now uses the measured ankle angle): the test guards the
+// plan's consistency with the body, not the outcome (the falls move < 0.5°).
 TEST(PaperActuator, SingleSupportShiftPlansFromTheAnkleAngleTheFootHas) {
   const TrialRequest r = ShapedToward(SingleSupport("ideal", SupportAction::kNone), 45.0);
   SimulationOptions options;

@@ -73,10 +73,15 @@ TEST(FallControllerNoAllocation, StandingTicksDoNotAllocate) {
   EXPECT_EQ(fallback, 0) << "over " << kTicks << " ticks without ground truth";
 }
 
-TEST(FallControllerNoAllocation, ActingTicksOfLiftWithInertiaShapingDoNotAllocate) {
+// `inertia_shaping`: the lift with the CoM shift and the inertia task; without it, the plain lift
+// and its reaction (SwingLegTask::LiftMotion on the trigger tick).
+class FallControllerNoAllocationLift : public ::testing::TestWithParam<bool> {};
+INSTANTIATE_TEST_SUITE_P(ShapingOrNot, FallControllerNoAllocationLift, ::testing::Bool());
+
+TEST_P(FallControllerNoAllocationLift, ActingTicksOfLiftDoNotAllocate) {
   FallControllerConfig config;
   config.support_action = SupportAction::kLiftRight;
-  config.inertia_shaping = true;
+  config.inertia_shaping = GetParam();
   config.target_heading_deg = 90.0;
   SensorFrame s;
   GroundTruth t;
@@ -103,7 +108,7 @@ TEST(FallControllerNoAllocation, ActingTicksOfLiftWithInertiaShapingDoNotAllocat
       ++acting_ticks;
     }
   }
-  EXPECT_GE(acting_ticks, 10) << "the lift + shaping must run for a while";
+  EXPECT_GE(acting_ticks, 10) << "the lift must run for a while";
   EXPECT_EQ(acting_allocations, 0) << "over " << acting_ticks << " acting ticks";
   EXPECT_EQ(trigger_allocations, 0) << "the trigger tick (predict + plan)";
   RecordProperty("trigger_tick_allocations", static_cast<int>(trigger_allocations));

@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "controller/fall/fall_controller.h"
 #include "controller/fall/swing_leg_task.h"
 #include "controller/heading.h"
 #include "controller/solver/inertia.h"
+#include "controller/solver/inverse_kinematics.h"
 #include "controller/solver/kinematics.h"
 #include "tests/controller/fall/fall_test_util.h"
 
@@ -134,11 +137,99 @@ TEST(SwingReaction, LiftingAFootTurnsTheRobotTowardTheLiftedSide) {
   EXPECT_LT(r.dtheta_W.x(), 0.2);
   const FallPredictorInput after = ApplySwingReaction(s.in, pivot, r);
   EXPECT_LT(after.p_W_com.y(), s.in.p_W_com.y());
-  // The leg model of a step is the same reaction: a swing leg moving with its foot.
-  const InternalMotion leg = SwingLegMotion(s.left, {0.1, 0.0});
-  const SwingReaction a = ComputeReaction(leg, pivot, s.in, 1.0);
-  const SwingReaction b = ComputeSwingReaction(s.left, pivot, s.in, {0.1, 0.0}, 1.0);
-  EXPECT_TRUE(a.dtheta_W.isApprox(b.dtheta_W));
+}
+
+// The step's leg model through InternalMotion is the closed form it replaced: h = (S + m_f (a₀ −
+// P)) × Δp, Δθ = −I_P⁻¹ h about a corner, the tilt about e and the spin about z about an edge, and
+// the CoM moved by m_f Δp / M — for a pivot away from a₀ (the reference point matters).
+TEST(SwingReaction, TheStepsLegModelIsTheClosedFormAboutACornerAndAnEdge) {
+  const Standing s = StandingRobot();
+  ASSERT_TRUE(s.left.valid);
+  const Eigen::Vector2d dp(0.08, 0.03);
+  const Eigen::Vector3d dp3(dp.x(), dp.y(), 0.0);
+  for (bool hinge : {false, true}) {
+    SwingPivot pivot;
+    pivot.valid = true;
+    pivot.hinge = hinge;
+    pivot.e_W = Eigen::Vector3d(1.0, 0.2, 0.0).normalized();
+    pivot.p_W = {0.1, -0.09, 0.0};
+    const Eigen::Vector3d h =
+        (s.left.S_W + s.left.moving_mass_kg * (s.left.p_W_ankle0 - pivot.p_W)).cross(dp3);
+    const Eigen::Vector3d r = s.in.p_W_com - pivot.p_W;
+    const Eigen::Matrix3d I_P =
+        s.in.I_W_com +
+        s.in.mass_kg * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+    Eigen::Vector3d expected;
+    if (hinge) {
+      const Eigen::Vector3d& e = pivot.e_W;
+      expected =
+          -(e.dot(h) / e.dot(I_P * e)) * e - 0.5 * (h.z() / I_P(2, 2)) * Eigen::Vector3d::UnitZ();
+    } else {
+      expected = -I_P.ldlt().solve(h);
+      expected.z() *= 0.5;
+    }
+    const SwingReaction got = ComputeSwingReaction(s.left, pivot, s.in, dp, 0.5);
+    EXPECT_LT((got.dtheta_W - expected).norm(), 1e-12 * expected.norm()) << "hinge " << hinge;
+    EXPECT_LT((got.dp_W_com - s.left.moving_mass_kg / s.in.mass_kg * dp3).norm(), 1e-15);
+  }
+}
+
+// LiftMotion (one IK solve to the lifted foot) against the lift the controller performs: the
+// swing task's smoothstep ramp over 0.12 s, re-solved each 1 ms tick from the last command and
+// clamped to the joint speeds (FallController::Act), with ideal servos and the robot standing
+// still. Both roll the pelvis by ≈ 0.28 rad (measured one-shot 0.27 / 0.25, ramp 0.30 / 0.30 for
+// the left / right HipRoll) and move the CoM toward the stance foot; the ramp, whose body task
+// holds the torso better over many small steps, moves it less (D_y 0.026 vs 0.135 kg·m, H_x
+// −0.024 vs −0.060 kg·m²). A 6-step ramp in the prediction measured no better on the benchmark
+// (docs/controller.md *Lift reaction*), so the prediction keeps the one-shot solve.
+TEST(SwingReaction, TheLiftMotionRollsThePelvisAsTheSwingTaskDoes) {
+  const Standing s = StandingRobot();
+  ASSERT_TRUE(s.model);
+  const RobotModel& model = *s.model;
+  SolverData data(model);
+  const FallControllerParams params;
+  SwingLegTask task(model, params.swing);
+  const InternalMotion m = task.LiftMotion(s.state, s.state.q_rad, Side::kRight, data, 6);
+  ASSERT_TRUE(m.valid);
+  // The ramp.
+  SupportPlan plan;
+  plan.action = SupportAction::kLiftRight;
+  plan.swing = Side::kRight;
+  JointVector q = s.state.q_rad;
+  task.Start(plan, s.state, q, data, 0.0);
+  const double dt_s = 0.001;
+  for (int k = 1; k <= 150; ++k) {
+    JointVector next = q;
+    (void)task.Update(s.state, k * dt_s, data, next);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double max_step = model.Limit(static_cast<JointId>(j)).speed_rad_s * dt_s;
+      next[j] = q[j] + std::clamp(next[j] - q[j], -max_step, max_step);
+    }
+    ApplyCoupling(model, next);
+    ClampToLimits(model, next);
+    q = next;
+  }
+  const InternalMotion ramp = SwingLegTask::MotionBetween(
+      model, data, s.state.q_rad, q, Side::kLeft, s.state.X_W_foot[Index(Side::kLeft)]);
+  ASSERT_TRUE(ramp.valid);
+  EXPECT_GT(ramp.D_W.y(), 0.0);  // toward the stance (left) foot, both
+  EXPECT_GT(m.D_W.y(), ramp.D_W.y());
+  EXPECT_LT(m.H_W.x(), 0.0);
+  EXPECT_LT(ramp.H_W.x(), 0.0);
+  // The one-shot solve LiftMotion makes.
+  JointVector q_solved = s.state.q_rad;
+  InverseKinematicsTarget target;
+  target.stance = Side::kLeft;
+  Eigen::Isometry3d goal = s.state.X_W_foot[Index(Side::kRight)];
+  goal.translation().z() += params.swing.lift_height_m;
+  UpdateKinematics(model, data, q_solved, KinematicsDetail::kLegFrames);
+  target.X_S_swing = s.state.X_W_foot[Index(Side::kLeft)].inverse() * goal;
+  target.X_S_torso = TorsoInFoot(data, Side::kLeft);
+  (void)SolveInverseKinematics(model, data, target, params.swing.ik, q_solved);
+  for (JointId j : {kLHipRoll, kRHipRoll}) {
+    EXPECT_NEAR(q[j], s.state.q_rad[j] + 0.28, 0.05) << j;         // the ramp
+    EXPECT_NEAR(q_solved[j], s.state.q_rad[j] + 0.28, 0.05) << j;  // the one-shot solve
+  }
 }
 
 }  // namespace
