@@ -105,6 +105,7 @@ export class Trials {
     this.hooks_ = hooks;
     this.list = [];
     this.details_ = new Map();
+    this.refreshGeneration_ = 0;  // the latest refresh() started (an older one writes nothing)
     this.replay = null;  // {trial, t0, t1, t, playing, speed}
     this.$ = (id) => document.getElementById(id);
     this.table_ = this.$('trials-table');
@@ -199,6 +200,7 @@ export class Trials {
 
   // Drops cached trials and any replay (after a server restart trial ids are reused).
   forget() {
+    this.refreshGeneration_++;  // a refresh still loading the old server's list writes nothing
     this.stopReplay();
     this.details_.clear();
     this.list = [];
@@ -214,7 +216,11 @@ export class Trials {
   }
 
   // Reloads the list and the details of the newest trials; returns the newest trial (or null).
+  // Refreshes overlap (the page's first load, a headless trial's reply, each trial_done): only
+  // the most recently started one writes the table, so a slow earlier one (its list fetched
+  // before a trial ended) never puts back a list without that trial.
   async refresh() {
+    const generation = ++this.refreshGeneration_;
     let list;
     try {
       list = (await httpJson('GET', '/api/v1/trials')).trials;
@@ -231,6 +237,7 @@ export class Trials {
         withDetails.push(t);
       }
     }
+    if (generation !== this.refreshGeneration_) return this.list[0] ?? null;  // a newer refresh runs
     this.list = list.map((t) => withDetails.find((d) => d.id === t.id) ?? t);
     this.renderTable_();
     this.hooks_.onList?.(withDetails);

@@ -105,7 +105,8 @@ export function launchBrowser() {
 
 // Opens the viewer and waits until the scene is built from /model and the stream is on.
 // Returns {page, consoleErrors} (consoleErrors: console 'error' messages and page errors).
-export async function openViewer(browser, server, { width = 1280, height = 800, acceptDownloads = false } = {}) {
+// beforeGoto(page): runs before the page loads (e.g. page.route to hold a response).
+export async function openViewer(browser, server, { width = 1280, height = 800, acceptDownloads = false, beforeGoto = null } = {}) {
   const context = await browser.newContext({ viewport: { width, height }, acceptDownloads });
   // Software WebGL on a shared 2-core machine can take seconds per frame under load: generous
   // waits for the page's controls (a real failure still fails, only later).
@@ -114,6 +115,7 @@ export async function openViewer(browser, server, { width = 1280, height = 800, 
   const consoleErrors = [];
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
+  if (beforeGoto) await beforeGoto(page);
   await page.goto(`${server.url}/`);
   await page.waitForFunction(() => window.safefall && window.safefall.modelLoads >= 1 && window.safefall.connected &&
     window.safefall.latest !== null, null, { timeout: 60000 });
