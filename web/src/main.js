@@ -360,6 +360,8 @@ window.safefall = {
   footLabels: () => app.scene.footLabels.map((t) => ({ side: t.userData.side, p_W: app.scene.root.worldToLocal(t.getWorldPosition(t.position.clone())).toArray() })),
   candidateArrows: () => app.overlays.candidateArrows(),
   trackPlotScreenOf: (x_m, y_m) => app.trackPlot.screenOf(x_m, y_m),
+  trackPlotArea: () => document.querySelector('#track-plot .u-over').getBoundingClientRect().toJSON(),
+  trackAxisLayout: () => app.trackPlot.axisLayout(),
   trackLivePoints: () => app.trackPlot.livePoints,
   traceCount: () => app.overlays.trace_.count,
   timeAxisLabels: (i) => app.timePlot.axisLabels(i),

@@ -19,6 +19,7 @@ export const PlotConfig = {
   maxTrialsShown: 8,
   minTrackSpan_m: 0.3,
   hoverRadius_px: 14,
+  hoverTie_px: 2,
   targetRayLength_m: 0.35,
   minHeightSpan_m: 0.05,
   minLeanSpan_deg: 5,
@@ -52,6 +53,16 @@ export function styleSwatchSvg(style) {
 }
 
 const kAxisStyle = { font: '11px system-ui, sans-serif', labelFont: '11px system-ui, sans-serif', labelSize: 16, labelGap: 0 };
+
+// The track plot's horizontal axis label, and the shorter one for a plot too narrow for it (the
+// label is centred under the plot area: at 1280 px wide the long one ran past the canvas edge).
+const kTrackULabels = ['← robot\'s left    y (m)    robot\'s right →', '← left    y (m)    right →'];
+let measureCtx = null;
+function textWidth_px(text, font) {
+  measureCtx ??= document.createElement('canvas').getContext('2d');
+  measureCtx.font = font;
+  return measureCtx.measureText(text).width;
+}
 
 // Tick labels with as many decimals as the tick spacing needs (never one label repeated).
 export function tickLabels(ticks, scale = 1) {
@@ -93,6 +104,17 @@ function orderedLinePath(u, seriesIdx) {
 function sizeOf(el, minH, plot = null) {
   const extra_px = plot ? (plot.root.querySelector('.u-title')?.offsetHeight ?? 0) : 20;
   return { width: Math.max(160, el.clientWidth - 4), height: Math.max(minH, el.clientHeight - extra_px - 4) };
+}
+
+// Fits a plot (canvas and title) into its container. The title wraps to the new width only once
+// the plot has it: a second pass uses the wrapped title's height (narrowing 1920 → 1280 px wrapped
+// the track plot's title to two lines and pushed its axis label out of the container).
+function fitPlot(plot, el, minH) {
+  for (let pass = 0; pass < 2; pass++) {
+    const title_px = plot.root.querySelector('.u-title')?.offsetHeight ?? 0;
+    plot.batch(() => plot.setSize(sizeOf(el, minH, plot)));  // committed now: the title has the new width
+    if ((plot.root.querySelector('.u-title')?.offsetHeight ?? 0) === title_px) break;
+  }
 }
 
 // Top view of CoM ground tracks. Plot axes: horizontal = world y, LEFT to the left (the plotted
@@ -138,7 +160,7 @@ export class TrackPlot {
       cursor: { show: false },
       scales: { u: { time: false, range: range('u') }, v: { time: false, range: range('v') } },
       axes: [
-        { scale: 'u', label: '← robot\'s left    y (m)    robot\'s right →', values: (u, ticks) => tickLabels(ticks, -1), ...kAxisStyle, size: 28 },
+        { scale: 'u', label: kTrackULabels[0], values: (u, ticks) => tickLabels(ticks, -1), ...kAxisStyle, size: 28 },
         { scale: 'v', label: 'x forward (m)', values: (u, ticks) => tickLabels(ticks), ...kAxisStyle, size: 40 },
       ],
       series,
@@ -233,21 +255,29 @@ export class TrackPlot {
     const u = this.plot_;
     const r = u.over.getBoundingClientRect();
     const mx = e.clientX - r.left, my = e.clientY - r.top;
-    let best = null;
-    const consider = (label, us, vs, ts) => {
+    // Each track's point nearest the pointer; tracks that overlap there (within a pixel or two of
+    // the nearest) are all named, the newest first: near-identical falls lie on one another.
+    const near = [];
+    const consider = (label, id, us, vs, ts) => {
+      let best = null;
       for (let i = 0; i < us.length; i++) {
         const d = Math.hypot(u.valToPos(us[i], 'u') - mx, u.valToPos(vs[i], 'v') - my);
-        if (d < this.config_.hoverRadius_px && (!best || d < best.d)) best = { d, label, x: vs[i], y: -us[i], t: ts ? ts[i] : null };
+        if (d < this.config_.hoverRadius_px && (!best || d < best.d)) best = { d, label, id, x: vs[i], y: -us[i], t: ts ? ts[i] : null };
       }
+      if (best) near.push(best);
     };
-    for (const t of this.trials_) consider(`#${t.id}`, t.us, t.vs, t.ts);
-    consider('live', this.live_.xs, this.live_.ys, null);
-    if (!best) {
+    for (const t of this.trials_) consider(`#${t.id}`, t.id, t.us, t.vs, t.ts);
+    consider('live', -Infinity, this.live_.xs, this.live_.ys, null);
+    if (!near.length) {
       const x = u.posToVal(my, 'v'), y = -u.posToVal(mx, 'u');
       this.setReadout_(`x ${fmt(x, 3)} m, y ${fmt(y, 3)} m`);
       return;
     }
-    this.setReadout_(`${best.label}${best.t !== null ? ` t ${fmt(best.t, 2)} s` : ''}: x ${fmt(best.x, 3)} m, y ${fmt(best.y, 3)} m`);
+    const dMin = Math.min(...near.map((q) => q.d));
+    const shown = near.filter((q) => q.d <= dMin + this.config_.hoverTie_px).sort((a, b) => b.id - a.id);
+    const best = shown[0];
+    const also = shown.length > 1 ? ` (also ${shown.slice(1).map((q) => q.label).join(', ')})` : '';
+    this.setReadout_(`${best.label}${best.t !== null ? ` t ${fmt(best.t, 2)} s` : ''}: x ${fmt(best.x, 3)} m, y ${fmt(best.y, 3)} m${also}`);
   }
 
   setReadout_(text) {
@@ -371,8 +401,34 @@ export class TrackPlot {
     return { x: r.left + u.valToPos(-y_m, 'u'), y: r.top + u.valToPos(x_m, 'v') };
   }
 
+  // The horizontal axis label as drawn: its text and its extent, and the canvas', in page px.
+  axisLayout() {
+    const u = this.plot_;
+    const r = u.root.querySelector('canvas').getBoundingClientRect();
+    const label = u.axes[0].label;
+    const w = textWidth_px(label, kAxisStyle.labelFont);
+    const centre = r.left + (u.bbox.left + u.bbox.width / 2) / devicePixelRatio;
+    const box = this.container_.getBoundingClientRect();
+    return { label, left: centre - w / 2, right: centre + w / 2, canvasLeft: r.left, canvasRight: r.right,
+      canvasBottom: r.bottom, containerBottom: box.bottom };
+  }
+
   resize_() {
-    if (this.plot_) this.plot_.setSize(sizeOf(this.container_, 120, this.plot_));
+    const u = this.plot_;
+    if (!u) return;
+    fitPlot(u, this.container_, 120);
+    // The equal-scale range depends on the plot area's size: recompute it for the new size (uPlot
+    // keeps a scale's range on setSize; the range at build time was for the whole container).
+    u.setData(u.data);
+    // The longest axis label that fits the canvas, centred under the plot area.
+    const cssWidth = u.width;
+    const centre = (u.bbox.left + u.bbox.width / 2) / devicePixelRatio;
+    const fits = (t) => textWidth_px(t, kAxisStyle.labelFont) / 2 <= Math.min(centre, cssWidth - centre) - 2;
+    const label = kTrackULabels.find(fits) ?? kTrackULabels[kTrackULabels.length - 1];
+    if (u.axes[0].label !== label) {
+      u.axes[0].label = label;
+      u.redraw(false, true);
+    }
   }
 }
 
@@ -419,7 +475,7 @@ export class TimePlot {
       },
     };
     this.plot_ = new uPlot(opts, [[], [], []], container);
-    const fit = () => this.plot_.setSize(sizeOf(container, 100, this.plot_));
+    const fit = () => fitPlot(this.plot_, container, 100);
     requestAnimationFrame(fit);
     new ResizeObserver(fit).observe(container);
   }

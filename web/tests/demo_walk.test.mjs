@@ -49,3 +49,61 @@ test('a headless trial stays in the table when an older list refresh answers lat
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
+
+test('the CoM-track plot stays a true top view with every track and object whole, and its axis label in view, resized to 1920×1080 and 1280×720', { timeout: 300000 }, async () => {
+  const vase = { name: 'vase', x_m: 0.45, y_m: 0.3, radius_m: 0.08, height_m: 0.3 };
+  await api(server, 'PUT', '/api/v1/objects', { objects: [vase] });
+  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  const trials = [];
+  for (const heading_deg of [0, 180, 90]) {
+    trials.push(await api(server, 'POST', '/api/v1/trials', {
+      pose: 'stand', push: { heading_deg, force_N: 40, duration_s: 0.2 }, objects: [vase], max_time_s: 3,
+      controller: { support_action: 'none', inertia_shaping: false, target_heading_deg: null },
+    }));
+  }
+  await until(() => page.evaluate((n) => document.querySelectorAll('#track-legend li[data-id]').length >= n, trials.length),
+    { what: 'the trials in the track plot' });
+  const points = [];
+  for (const t of trials) for (const r of t.com_track) points.push([r[1], r[2]]);
+  for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]]) points.push([vase.x_m + dx * vase.radius_m, vase.y_m + dy * vase.radius_m]);
+  // A presenter pauses, then resizes the window (or moves it to the projector): no live point
+  // redraws the plot, only the resize does.
+  await api(server, 'POST', '/api/v1/sim', { action: 'pause' });
+  await page.waitForTimeout(1000);
+  for (const [width, height] of [[1920, 1080], [1280, 720]]) {
+    await page.setViewportSize({ width, height });
+    await page.waitForTimeout(2000);
+    const worst = await page.evaluate((pts) => {
+      const a = window.safefall.trackPlotArea();
+      let w = { out_px: -Infinity };
+      for (const [x, y] of pts) {
+        const s = window.safefall.trackPlotScreenOf(x, y);
+        const out = Math.max(a.left - s.x, s.x - a.right, a.top - s.y, s.y - a.bottom);
+        if (out > w.out_px) w = { out_px: out, x, y };
+      }
+      return { ...w, area: a };
+    }, points);
+    await screenshot(page, `demo_walk_track_${width}x${height}`);
+    assert.ok(worst.out_px <= 1, `${width}×${height}: a track or object point (${worst.x}, ${worst.y}) lies ${worst.out_px.toFixed(1)} px outside the plot area ${JSON.stringify(worst.area)}`);
+    // Equal scale (a top view: the fall directions as they are): 0.1 m forward and 0.1 m sideways
+    // are as many pixels.
+    const px = await page.evaluate(() => {
+      const o = window.safefall.trackPlotScreenOf(0, 0);
+      const f = window.safefall.trackPlotScreenOf(0.1, 0);
+      const l = window.safefall.trackPlotScreenOf(0, 0.1);
+      return { forward: Math.hypot(f.x - o.x, f.y - o.y), sideways: Math.hypot(l.x - o.x, l.y - o.y) };
+    });
+    assert.ok(Math.abs(px.forward - px.sideways) <= 0.02 * px.sideways,
+      `${width}×${height}: 0.1 m forward is ${px.forward.toFixed(1)} px, 0.1 m sideways ${px.sideways.toFixed(1)} px (not a true top view)`);
+    const axis = await page.evaluate(() => window.safefall.trackAxisLayout());
+    assert.ok(axis.left >= axis.canvasLeft && axis.right <= axis.canvasRight,
+      `${width}×${height}: the axis label '${axis.label}' (${axis.left.toFixed(0)}–${axis.right.toFixed(0)} px) runs past the canvas (${axis.canvasLeft.toFixed(0)}–${axis.canvasRight.toFixed(0)} px)`);
+    assert.match(axis.label, /left.*y \(m\).*right/);
+    assert.ok(axis.canvasBottom <= axis.containerBottom + 0.5,
+      `${width}×${height}: the plot's canvas (its axis label at the bottom) ends at ${axis.canvasBottom} px, below its box (${axis.containerBottom} px)`);
+  }
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+  await api(server, 'POST', '/api/v1/sim', { action: 'resume' });
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+});
