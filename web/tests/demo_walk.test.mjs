@@ -107,3 +107,23 @@ test('the CoM-track plot stays a true top view with every track and object whole
   await api(server, 'POST', '/api/v1/sim', { action: 'resume' });
   await api(server, 'PUT', '/api/v1/objects', { objects: [] });
 });
+
+test('every sidebar select sits on the line of its label (Preset was alone on its line)', { timeout: 120000 }, async () => {
+  for (const [width, height] of [[1440, 900], [1280, 720], [1024, 700]]) {
+    const { page, context, consoleErrors } = await openViewer(browser, server, { width, height });
+    const rows = await page.evaluate(() => [...document.querySelectorAll('#sidebar label[for]')]
+      .map((l) => [l, document.getElementById(l.htmlFor)])
+      .filter(([l, c]) => c && c.tagName === 'SELECT' && l.offsetParent && c.offsetParent)
+      .map(([l, c]) => {
+        const a = l.getBoundingClientRect(), b = c.getBoundingClientRect(), p = c.closest('.panel').getBoundingClientRect();
+        return { id: c.id, label: (a.top + a.bottom) / 2, select: (b.top + b.bottom) / 2, right: b.right, panel: p.right };
+      }));
+    assert.ok(rows.some((r) => r.id === 'push-preset'), JSON.stringify(rows));
+    for (const r of rows) {
+      assert.ok(Math.abs(r.label - r.select) < 6, `${width}×${height}: #${r.id} is not on its label's line (label at y ${r.label}, select at y ${r.select})`);
+      assert.ok(r.right <= r.panel, `${width}×${height}: #${r.id} runs past its panel (${r.right} > ${r.panel})`);
+    }
+    assert.deepEqual(consoleErrors, []);
+    await context.close();
+  }
+});
