@@ -359,6 +359,7 @@ window.safefall = {
   gpuMemory: () => app.scene.memory(),
   footLabels: () => app.scene.footLabels.map((t) => ({ side: t.userData.side, p_W: app.scene.root.worldToLocal(t.getWorldPosition(t.position.clone())).toArray() })),
   candidateArrows: () => app.overlays.candidateArrows(),
+  directionLabelRects: () => app.overlays.directionLabels().map((l) => ({ text: l.userData.label, ...app.scene.spriteRect(l) })),
   trackPlotScreenOf: (x_m, y_m) => app.trackPlot.screenOf(x_m, y_m),
   trackPlotArea: () => document.querySelector('#track-plot .u-over').getBoundingClientRect().toJSON(),
   trackAxisLayout: () => app.trackPlot.axisLayout(),

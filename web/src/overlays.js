@@ -16,6 +16,8 @@ export const OverlayConfig = {
   pushArrowRefForce_N: 40,
   pushArrowBody: 'torso',
   markerRadius_m: 0.018,
+  candidateLabelRadius_m: 0.2,   // auto's candidate labels, inside the other direction labels
+  candidateLabelMerge_deg: 20,   // candidates predicted this close share one label
 };
 
 // Overlay keys, colours (CSS hex) and legend text; the page's legend is generated from this.
@@ -71,6 +73,33 @@ export function labelSprite(text, color, height_m = 0.028) {
   sprite.raycast = () => {};
   sprite.userData.label = text;
   return sprite;
+}
+
+// Headings (degrees) in clusters: sorted around the circle, a neighbour within merge_deg joins
+// the cluster (across ±180° too). items: [{heading, ...}].
+function clusterByHeading(items, merge_deg) {
+  const norm = (h) => ((h % 360) + 360) % 360;
+  const sorted = [...items].sort((a, b) => norm(a.heading) - norm(b.heading));
+  const clusters = [];
+  for (const it of sorted) {
+    const last = clusters[clusters.length - 1];
+    if (last && norm(it.heading) - norm(last[last.length - 1].heading) <= merge_deg) last.push(it);
+    else clusters.push([it]);
+  }
+  if (clusters.length > 1) {
+    const first = clusters[0], last = clusters[clusters.length - 1];
+    if (norm(first[0].heading) + 360 - norm(last[last.length - 1].heading) <= merge_deg) clusters[0] = [...clusters.pop(), ...first];
+  }
+  return clusters;
+}
+
+function meanHeadingDeg(headings) {
+  let x = 0, y = 0;
+  for (const h of headings) {
+    x += Math.cos(h / 57.29577951308232);
+    y += Math.sin(h / 57.29577951308232);
+  }
+  return Math.atan2(y, x) * 57.29577951308232;
 }
 
 class GrowingLine {
@@ -257,8 +286,12 @@ export class Overlays {
     this.traceTime_s = null;
   }
 
-  // auto's candidates [{action, predicted_heading_deg, clearance_m, chosen}] from the CoM ground
-  // point origin_W (or [] to hide them).
+  // auto's candidates [{action, inertia_shaping, predicted_heading_deg, clearance_m, chosen}] from
+  // the CoM ground point origin_W (or [] to hide them). Each arrow is labelled with its number in
+  // the status panel's table (✔ the chosen one); candidates predicted within
+  // candidateLabelMerge_deg of each other share one label ("✔4·9·2"): up to ten names at one
+  // heading were unreadable on top of each other. The labels sit at candidateLabelRadius_m, inside
+  // the no-action / predicted / target labels.
   setCandidates(list, origin_W) {
     const g = this.groups_.candidates;
     const o = origin_W ?? [0, 0];
@@ -266,13 +299,15 @@ export class Overlays {
     const key = JSON.stringify(list ?? []);
     if (key === this.candidatesKey_) return;
     this.candidatesKey_ = key;
-    for (const c of this.candidates_) {
-      c.traverse((o) => { o.geometry?.dispose(); o.material?.map?.dispose(); o.material?.dispose(); });
+    for (const c of [...this.candidates_, ...(this.candidateLabels_ ?? [])]) {
+      c.traverse((q) => { q.geometry?.dispose(); q.material?.map?.dispose(); q.material?.dispose(); });
       c.removeFromParent();
     }
     this.candidates_ = [];
-    for (const c of list ?? []) {
-      if (!Number.isFinite(c.predicted_heading_deg)) continue;
+    this.candidateLabels_ = [];
+    const shown = [];
+    (list ?? []).forEach((c, i) => {
+      if (!Number.isFinite(c.predicted_heading_deg)) return;
       const [dx, dy] = directionFromHeadingDeg(c.predicted_heading_deg);
       const L = this.config_.directionArrowLength_m * (c.chosen ? 1.0 : 0.65);
       const a = new THREE.ArrowHelper(new THREE.Vector3(dx, dy, 0), new THREE.Vector3(0, 0, 0.012), L,
@@ -280,23 +315,41 @@ export class Overlays {
       const group = new THREE.Group();
       group.add(a);
       group.userData.action = c.action;
+      group.userData.shaping = !!c.inertia_shaping;
+      group.userData.number = i + 1;
       group.userData.chosen = !!c.chosen;
-      const label = labelSprite(`${c.action}${Number.isFinite(c.clearance_m) ? ` ${c.clearance_m.toFixed(2)} m` : ''}`, c.chosen ? '#0b7285' : '#1098ad');
-      label.position.set(dx * (L + 0.05), dy * (L + 0.05), 0.03);
-      group.add(label);
-      group.traverse((q) => {
-        if (!q.material) return;
-        q.material.depthTest = false;
-        q.material.transparent = true;
-        q.renderOrder = 23;
-      });
       g.add(group);
       this.candidates_.push(group);
+      shown.push({ n: i + 1, chosen: !!c.chosen, heading: c.predicted_heading_deg });
+    });
+    for (const cluster of clusterByHeading(shown, this.config_.candidateLabelMerge_deg)) {
+      cluster.sort((p, q) => (q.chosen - p.chosen) || (p.n - q.n));
+      const text = cluster.map((c) => `${c.chosen ? '✔' : ''}${c.n}`).join('·');
+      const label = labelSprite(text, cluster[0].chosen ? '#0b7285' : '#1098ad');
+      const [dx, dy] = directionFromHeadingDeg(meanHeadingDeg(cluster.map((c) => c.heading)));
+      const R = this.config_.candidateLabelRadius_m;
+      label.position.set(dx * R, dy * R, 0.03);
+      label.userData.numbers = cluster.map((c) => c.n);
+      g.add(label);
+      this.candidateLabels_.push(label);
     }
+    g.traverse((q) => {
+      if (!q.material) return;
+      q.material.depthTest = false;
+      q.material.transparent = true;
+      q.renderOrder = 23;
+    });
   }
 
   candidateArrows() {
-    return this.candidates_.map((c) => ({ action: c.userData.action, chosen: c.userData.chosen }));
+    return this.candidates_.map((c) => ({ action: c.userData.action, shaping: c.userData.shaping, number: c.userData.number, chosen: c.userData.chosen }));
+  }
+
+  // Every direction label shown (no action, predicted, target, auto's candidates): the sprites.
+  directionLabels() {
+    const visible = (o) => { for (let q = o; q; q = q.parent) if (!q.visible) return false; return true; };
+    return [...[...this.arrowLabels_.values()].map(([label]) => label), ...(this.mergedLabels_?.values() ?? []),
+      ...(this.candidateLabels_ ?? [])].filter(visible);
   }
 
   // Updates every live overlay from one (interpolated) snapshot.
@@ -361,6 +414,8 @@ export class Overlays {
     this.setArrow_(this.default_, origin.clone().setZ(0.006), c.default_heading_deg);
     this.setArrow_(this.predicted_, origin, c.predicted_heading_deg);
     this.setArrow_(this.target_, origin.clone().setZ(0.010), c.target_heading_deg);
+    this.mergeArrowLabels_([[this.predicted_, c.predicted_heading_deg], [this.target_, c.target_heading_deg],
+      [this.default_, c.default_heading_deg]]);
 
     // Push arrow while a push acts: head at the pushed body, pointing toward the push heading.
     const push = s.push;
@@ -382,6 +437,32 @@ export class Overlays {
       }
     } else {
       this.push_.visible = false;
+    }
+  }
+
+  // Arrows pointing within candidateLabelMerge_deg of each other share one label at the longest
+  // one's head ("predicted · target"): their own labels lay on top of each other.
+  mergeArrowLabels_(arrows) {
+    this.mergedLabels_ ??= new Map();
+    for (const m of this.mergedLabels_.values()) m.visible = false;
+    const items = arrows.filter(([a, h]) => a.visible && Number.isFinite(h)).map(([arrow, heading]) => ({ arrow, heading }));
+    for (const cluster of clusterByHeading(items, this.config_.candidateLabelMerge_deg)) {
+      if (cluster.length < 2) continue;
+      const order = arrows.map(([a]) => a);
+      cluster.sort((p, q) => order.indexOf(p.arrow) - order.indexOf(q.arrow));
+      const anchor = this.arrowLabels_.get(cluster[0].arrow)[0];
+      const text = cluster.map((q) => this.arrowLabels_.get(q.arrow)[0].userData.label).join(' · ');
+      let merged = this.mergedLabels_.get(text);
+      if (!merged) {
+        merged = labelSprite(text, '#495057');
+        merged.material.depthTest = false;
+        merged.renderOrder = 21;
+        this.mergedLabels_.set(text, merged);
+      }
+      if (merged.parent !== anchor.parent) anchor.parent.add(merged);
+      merged.position.copy(anchor.position);
+      merged.visible = true;
+      for (const q of cluster) this.arrowLabels_.get(q.arrow)[0].visible = false;
     }
   }
 

@@ -498,6 +498,23 @@ export class Scene3D {
     return { x: r.left + ((v.x + 1) / 2) * r.width, y: r.top + ((1 - v.y) / 2) * r.height };
   }
 
+  // The page rectangle a camera-facing text sprite covers (its centre ± half its size along the
+  // camera's right and up axes), for the browser tests' overlap checks.
+  spriteRect(sprite) {
+    this.camera.updateMatrixWorld();
+    const c = sprite.getWorldPosition(new THREE.Vector3());
+    const right = new THREE.Vector3().setFromMatrixColumn(this.camera.matrixWorld, 0).multiplyScalar(sprite.scale.x / 2);
+    const up = new THREE.Vector3().setFromMatrixColumn(this.camera.matrixWorld, 1).multiplyScalar(sprite.scale.y / 2);
+    const r = this.canvas.getBoundingClientRect();
+    const xs = [], ys = [];
+    for (const [a, b] of [[1, 1], [1, -1], [-1, 1], [-1, -1]]) {
+      const v = c.clone().addScaledVector(right, a).addScaledVector(up, b).project(this.camera);
+      xs.push(r.left + ((v.x + 1) / 2) * r.width);
+      ys.push(r.top + ((1 - v.y) / 2) * r.height);
+    }
+    return { left: Math.min(...xs), right: Math.max(...xs), top: Math.min(...ys), bottom: Math.max(...ys) };
+  }
+
   // Renders when something changed (camera, poses, markDirty) or every idleRedraw_ms: a still
   // robot costs almost nothing (software WebGL on a small machine stays responsive).
   render(now_ms = performance.now()) {

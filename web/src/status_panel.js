@@ -37,9 +37,11 @@ export class StatusPanel {
     const ph = $('st-phase');
     ph.textContent = phase;
     ph.dataset.phase = phase;
-    const used = c.action_used && c.action_used !== 'none' && c.action_used !== c.support_action ? ` → ${c.action_used}` : '';
+    // auto resolves at the trigger (to none too); shaping may be auto's choice (shaping_used).
+    const used = c.action_used && c.action_used !== c.support_action ? ` → ${c.action_used}` : '';
     const acting = phase === 'acting' || phase === 'fallen' || phase === 'falling';
-    $('st-action').textContent = `${c.support_action ?? '—'}${acting ? used : ''}${c.inertia_shaping ? ' + inertia shaping' : ''}`;
+    const shaping = c.inertia_shaping || (acting && c.shaping_used);
+    $('st-action').textContent = `${c.support_action ?? '—'}${acting ? used : ''}${shaping ? ' + inertia shaping' : ''}`;
     $('st-default').textContent = fmtHeading(c.default_heading_deg);
     $('st-lean').textContent = fmt(s.lean_deg, 1, '°');
     $('st-predicted').textContent = fmtHeading(c.predicted_heading_deg);
@@ -64,16 +66,19 @@ export class StatusPanel {
     box.classList.toggle('hidden', !list.length);
     const tbody = box.querySelector('tbody');
     tbody.textContent = '';
-    for (const c of list) {
+    list.forEach((c, i) => {
       const tr = document.createElement('tr');
       if (c.chosen) tr.classList.add('chosen');
-      for (const v of [c.action, fmt(c.predicted_heading_deg, 0), fmt(c.clearance_m, 2), c.chosen ? '✔ chosen' : '']) {
+      // The number labels the candidate's arrow in the 3D view; a shaped candidate says so (the
+      // same action appears shaped and unshaped); one the planner does not trust, too.
+      const action = `${c.action}${c.inertia_shaping ? ' + shaping' : ''}${c.trusted === false ? ' (untrusted)' : ''}`;
+      for (const v of [String(i + 1), action, fmt(c.predicted_heading_deg, 0), fmt(c.clearance_m, 2), c.chosen ? '✔ chosen' : '']) {
         const td = document.createElement('td');
         td.textContent = v;
         tr.appendChild(td);
       }
       tbody.appendChild(tr);
-    }
+    });
   }
 
   logEvent(ev) {

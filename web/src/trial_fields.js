@@ -16,7 +16,8 @@ export function strategyText(r) {
   const used = r.support_action_used ?? null;
   let s = chosen ?? used ?? 'none';
   if (chosen && used && chosen !== used) s = `${chosen} → ${used}`;
-  return r.inertia_shaping ? `${s} + shaping` : s;
+  // Shaping asked for, or chosen by auto itself (shaping_used).
+  return r.inertia_shaping || r.shaping_used ? `${s} + shaping` : s;
 }
 
 // One flat record of a trial; every value a number, string, boolean or null.
@@ -42,6 +43,7 @@ export function trialRecord(r) {
     support_action: c.support_action ?? null,
     support_action_used: r.support_action_used ?? null,
     inertia_shaping: r.inertia_shaping ?? c.inertia_shaping ?? null,
+    shaping_used: r.shaping_used ?? null,
     target_heading_deg: target,
     fell: r.fell ?? null,
     fall_heading_deg: fall,

@@ -134,7 +134,7 @@ test('the trial table describes each trial; JSON and CSV export carry the same f
   assert.match(ra.id, new RegExp(`^${a.id} api$`));
   assert.equal(ra.pose, 'stand');
   assert.equal(ra.profile, 'ideal');
-  assert.equal(ra.strategy, `auto → ${a.support_action_used}`);
+  assert.equal(ra.strategy, `auto → ${a.support_action_used}${a.shaping_used ? ' + shaping' : ''}`);  // shaping: auto's own choice
   assert.equal(ra.target, '45');
   assert.equal(Number(ra.err), Math.round(Math.abs(((a.fall_heading_deg - 45 + 540) % 360) - 180) * 10) / 10);
   assert.equal(rb.strategy, 'lift_right + shaping');

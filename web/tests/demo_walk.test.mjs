@@ -127,3 +127,51 @@ test('every sidebar select sits on the line of its label (Preset was alone on it
     await context.close();
   }
 });
+
+test('auto among objects: each candidate named (shaped or not) and numbered, labels apart in 3D and top views, shaping chosen by auto shown', { timeout: 300000 }, async () => {
+  const objects = [{ name: 'box0', x_m: 0.35, y_m: 0, radius_m: 0.08, height_m: 0.3 }, { name: 'box1', x_m: 0.25, y_m: -0.25, radius_m: 0.08, height_m: 0.3 }];
+  await api(server, 'PUT', '/api/v1/objects', { objects });
+  await api(server, 'PUT', '/api/v1/controller', { support_action: 'auto', inertia_shaping: false, target_heading_deg: null, enabled: true });
+  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  await until(() => page.evaluate(() => document.querySelectorAll('#object-list li').length === 2), { what: 'the objects in the page' });
+  const before = (await api(server, 'GET', '/api/v1/trials')).trials.length;
+  await page.click('#push-btn');  // the paper's push from behind
+  const trial = await until(async () => {
+    const l = (await api(server, 'GET', '/api/v1/trials')).trials;
+    return l.length > before && l[0].source === 'live' ? api(server, 'GET', `/api/v1/trials/${l[0].id}`) : null;
+  }, { timeout_ms: 90000, what: 'the live auto fall' });
+  assert.ok(trial.plan_candidates.length >= 6, `auto weighed ${trial.plan_candidates.length} candidates`);
+  await until(() => page.evaluate((n) => document.querySelectorAll('#candidates-table tbody tr').length === n, trial.plan_candidates.length),
+    { what: 'the candidates table' });
+  const rows = await page.$$eval('#candidates-table tbody tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
+  const names = rows.map((r) => r[1]);
+  assert.equal(new Set(names).size, names.length, `two candidates read the same: ${names.join(' | ')}`);
+  trial.plan_candidates.forEach((c, i) => {
+    assert.equal(rows[i][0], String(i + 1));
+    assert.equal(/\+ shaping/.test(rows[i][1]), !!c.inertia_shaping, `row ${i + 1} '${rows[i][1]}' vs inertia_shaping ${c.inertia_shaping}`);
+  });
+  const arrows = await page.evaluate(() => window.safefall.candidateArrows());
+  assert.deepEqual(arrows.map((a) => a.number), trial.plan_candidates.map((c, i) => i + 1));
+  // Whether auto chose shaping itself is said in the table and the status.
+  const row = await page.textContent(`#trials-table tr[data-id="${trial.id}"] td[data-col=strategy]`);
+  assert.equal(/shaping/.test(row), !!trial.shaping_used, `strategy '${row}', shaping_used ${trial.shaping_used}`);
+  assert.equal(/shaping/.test(await page.textContent('#st-action')), !!trial.shaping_used);
+  // No two direction labels (no action, predicted, target, candidates) on top of each other.
+  for (const [key, view] of [['1', '3D'], ['2', 'top']]) {
+    await page.keyboard.press(key);
+    await page.waitForTimeout(1500);
+    const rects = await page.evaluate(() => window.safefall.directionLabelRects());
+    assert.ok(rects.length >= 2, `${view}: labels ${JSON.stringify(rects)}`);
+    for (let i = 0; i < rects.length; i++) {
+      for (let j = i + 1; j < rects.length; j++) {
+        const a = rects[i], b = rects[j];
+        const overlap = Math.min(a.right, b.right) - Math.max(a.left, b.left) > 1 && Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top) > 1;
+        assert.ok(!overlap, `${view} view: label '${a.text}' ${JSON.stringify(a)} overlaps '${b.text}' ${JSON.stringify(b)}`);
+      }
+    }
+    await screenshot(page, `demo_walk_candidates_${view}`);
+  }
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+});
