@@ -8,7 +8,7 @@
 // Parameters: InteractionConfig below.
 
 import * as THREE from 'three';
-import { headingDegFromVector, headingName } from './frames.js';
+import { headingDegFromVector, headingName, fmt } from './frames.js';
 
 export const InteractionConfig = {
   clickMaxMove_px: 5,
@@ -88,7 +88,7 @@ export class Interaction {
         const p = [q[0] + d.offset[0], q[1] + d.offset[1]];
         d.to = p;
         this.objects_.preview(d.name, p[0], p[1]);
-        this.showHint_(e, `${d.name}: x ${p[0].toFixed(2)} m, y ${p[1].toFixed(2)} m`);
+        this.showHint_(e, `${d.name}: x ${fmt(p[0], 2)} m, y ${fmt(p[1], 2)} m`);
       }
     } else if (d.kind === 'push') {
       const p = this.scene_.pointOnPlane(e, d.from[2]);

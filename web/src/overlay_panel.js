@@ -6,6 +6,7 @@
 //   `objects` op (through ObjectLayer).
 
 import { $ } from './ui.js';
+import { fmt } from './frames.js';
 import { kOverlays } from './overlays.js';
 
 export class OverlayPanel {
@@ -68,7 +69,7 @@ export class OverlayPanel {
   }
 
   add(x_m, y_m, size) {
-    return this.change_(() => this.app_.objects.add(x_m, y_m, size.radius_m, size.height_m), `Placed an object at x ${x_m.toFixed(2)} m, y ${y_m.toFixed(2)} m`);
+    return this.change_(() => this.app_.objects.add(x_m, y_m, size.radius_m, size.height_m), `Placed an object at x ${fmt(x_m, 2)} m, y ${fmt(y_m, 2)} m`);
   }
 
   move(name, x_m, y_m) {
@@ -114,7 +115,7 @@ export class OverlayPanel {
     for (const o of list) {
       const li = document.createElement('li');
       const span = document.createElement('span');
-      span.textContent = `${o.name}: x ${o.x_m.toFixed(2)} m, y ${o.y_m.toFixed(2)} m, r ${o.radius_m.toFixed(2)} m, h ${o.height_m.toFixed(2)} m`;
+      span.textContent = `${o.name}: x ${fmt(o.x_m, 2)} m, y ${fmt(o.y_m, 2)} m, r ${fmt(o.radius_m, 2)} m, h ${fmt(o.height_m, 2)} m`;
       const rm = document.createElement('button');
       rm.className = 'small';
       rm.textContent = '×';

@@ -175,3 +175,36 @@ test('auto among objects: each candidate named (shaped or not) and numbered, lab
   await context.close();
   await api(server, 'PUT', '/api/v1/objects', { objects: [] });
 });
+
+test('place mode: the banner\'s keys are readable; an object placed on the centre line reads y 0.00, not -0.00', { timeout: 180000 }, async () => {
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  await page.keyboard.press('2');  // the exact top view
+  await page.setChecked('#place-objects', true);
+  await until(() => page.isVisible('#place-banner'), { what: 'the place banner' });
+  const keys = await page.$$eval('#place-banner kbd', (ks) => ks.map((k) => ({ text: k.textContent, color: getComputedStyle(k).color, background: getComputedStyle(k).backgroundColor })));
+  assert.deepEqual(keys.map((k) => k.text), ['o', 'Esc']);
+  for (const k of keys) assert.notEqual(k.color, k.background, `the key '${k.text}' is drawn in its own background colour ${k.color}`);
+  // Nothing covers the banner (the first-use hint sat on it before any trial).
+  const covered = await page.evaluate(() => {
+    const b = document.getElementById('place-banner').getBoundingClientRect();
+    for (const el of document.querySelectorAll('#viewport > *:not(#place-banner):not(canvas)')) {
+      if (!el.offsetParent || getComputedStyle(el).visibility === 'hidden') continue;
+      const r = el.getBoundingClientRect();
+      if (Math.min(r.right, b.right) - Math.max(r.left, b.left) > 1 && Math.min(r.bottom, b.bottom) - Math.max(r.top, b.top) > 1) return el.id || el.className;
+    }
+    return null;
+  });
+  assert.equal(covered, null, `the place banner is covered by ${covered}`);
+  await page.waitForTimeout(800);
+  const p = await page.evaluate(() => window.safefall.screenOf([0.35, -0.001, 0]));
+  await page.mouse.click(p.x, p.y);
+  const note = await until(() => page.evaluate(() => window.safefall.notes.find((n) => n.startsWith('Placed an object')) ?? null), { what: 'the placed note' });
+  assert.match(note, /y 0\.00 m/, note);
+  await until(() => page.evaluate(() => document.querySelectorAll('#object-list li').length === 1), { what: 'the object listed' });
+  assert.doesNotMatch(await page.textContent('#object-list'), /-0\.00/);
+  await screenshot(page, 'demo_walk_place_mode');
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+});
