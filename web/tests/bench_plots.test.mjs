@@ -134,7 +134,9 @@ test('auto explained: the candidates it weighed, the chosen one highlighted, as 
   const chosen = trial.plan_candidates.find((c) => c.chosen);
   assert.ok(chosen, 'one candidate is chosen');
   const chosenRow = rows.find((r) => r.chosen);
-  assert.equal(chosenRow.cells[0], chosen.action);
+  // Its number (the label of its arrow in 3D), then its action, saying whether it is shaped.
+  assert.equal(chosenRow.cells[0], String(trial.plan_candidates.indexOf(chosen) + 1));
+  assert.equal(chosenRow.cells[1], `${chosen.action}${chosen.inertia_shaping ? ' + shaping' : ''}${chosen.trusted === false ? ' (untrusted)' : ''}`);
   const arrows = await page.evaluate(() => window.safefall.candidateArrows());
   assert.equal(arrows.length, trial.plan_candidates.filter((c) => Number.isFinite(c.predicted_heading_deg)).length);
   assert.equal(arrows.filter((a) => a.chosen).length, 1);
