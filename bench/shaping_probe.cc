@@ -15,6 +15,7 @@
 #include <cstring>
 #include <string>
 
+#include "bench/probe_trial.h"
 #include "controller/fall/fall_controller.h"
 #include "controller/fall/pivot_bound.h"
 #include "controller/fall/predictor_input.h"
@@ -22,7 +23,6 @@
 #include "controller/joint_speed_limits.h"
 #include "controller/solver/solver_data.h"
 #include "controller/solver/support_polygon.h"
-#include "server/api/json_codec.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/simulation.h"
 
@@ -116,41 +116,10 @@ int Main(int argc, char** argv) {
       return 2;
     }
   }
-  nlohmann::json body;
-  ApiError error;
   TrialRequest request;
-  if (!ParseJsonBody(json_text, &body, &error) ||
-      !ParseTrialRequest(body, TrialRequest{}, &request, &error)) {
-    std::fprintf(stderr, "bad request: %s\n", error.message.c_str());
-    return 2;
-  }
-  SimulationOptions options;
-  options.profile = request.profile;
-  options.controller = request.controller;
-  options.objects = request.objects;
-  std::string message;
-  auto sim = Simulation::Create(options, &message);
-  if (!sim) {
-    std::fprintf(stderr, "%s\n", message.c_str());
-    return 1;
-  }
-  sim->controller().SetParams(params);
-  if (!sim->SetController(request.controller, &error) ||
-      !sim->Reset(request.pose, request.seed, &error)) {
-    std::fprintf(stderr, "%s\n", error.message.c_str());
-    return 1;
-  }
-  sim->SetTrialMaxTime(request.max_time_s);
-  while (sim->time_s() + 1e-9 < request.push_delay_s) {
-    if (!sim->StepControl()) {
-      std::fprintf(stderr, "the simulation stopped before the push\n");
-      return 1;
-    }
-  }
-  if (sim->Push(request.push, &error) == 0) {
-    std::fprintf(stderr, "%s\n", error.message.c_str());
-    return 1;
-  }
+  int exit_code = 0;
+  auto sim = StartPushedTrial(json_text, &params, &request, &exit_code);
+  if (!sim) return exit_code;
   const FallController& c = sim->controller();
   const MujocoWorld& w = sim->world();
   const Eigen::Vector3d p_W_rest = w.RobotCom();

@@ -14,9 +14,9 @@
 #include <span>
 #include <string>
 
+#include "bench/probe_trial.h"
 #include "controller/fall/fall_controller.h"
 #include "controller/solver/support_polygon.h"
-#include "server/api/json_codec.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/simulation.h"
 
@@ -28,28 +28,10 @@ int Main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_text = argv[++i];
   }
-  nlohmann::json body;
-  ApiError error;
   TrialRequest request;
-  if (!ParseJsonBody(json_text, &body, &error) ||
-      !ParseTrialRequest(body, TrialRequest{}, &request, &error)) {
-    std::fprintf(stderr, "bad request: %s\n", error.message.c_str());
-    return 2;
-  }
-  SimulationOptions options;
-  options.profile = request.profile;
-  options.controller = request.controller;
-  options.objects = request.objects;
-  std::string message;
-  auto sim = Simulation::Create(options, &message);
-  if (!sim || !sim->SetController(request.controller, &error) ||
-      !sim->Reset(request.pose, request.seed, &error)) {
-    std::fprintf(stderr, "cannot start: %s %s\n", message.c_str(), error.message.c_str());
-    return 1;
-  }
-  sim->SetTrialMaxTime(request.max_time_s);
-  while (sim->time_s() + 1e-9 < request.push_delay_s) (void)sim->StepControl();
-  if (sim->Push(request.push, &error) == 0) return 1;
+  int exit_code = 0;
+  auto sim = StartPushedTrial(json_text, nullptr, &request, &exit_code);
+  if (!sim) return exit_code;
   const double t0 = sim->time_s();
   const FallController& c = sim->controller();
   const MujocoWorld& w = sim->world();

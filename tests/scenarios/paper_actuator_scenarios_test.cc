@@ -53,6 +53,39 @@ TrialRequest ShapedToward(TrialRequest r, double target_deg) {
   return r;
 }
 
+// `r`'s simulation (the controller's params replaced first when given), stepped to the push and
+// pushed; null (with a test failure) if any step fails.
+std::unique_ptr<Simulation> PushedTrial(const TrialRequest& r,
+                                        const FallControllerParams* params = nullptr) {
+  SimulationOptions options;
+  options.profile = r.profile;
+  options.controller = r.controller;
+  std::string message;
+  auto sim = Simulation::Create(options, &message);
+  if (!sim) {
+    ADD_FAILURE() << message;
+    return nullptr;
+  }
+  if (params) sim->controller().SetParams(*params);
+  ApiError error;
+  if (!sim->SetController(r.controller, &error) || !sim->Reset(r.pose, r.seed, &error)) {
+    ADD_FAILURE() << error.message;
+    return nullptr;
+  }
+  sim->SetTrialMaxTime(r.max_time_s);
+  while (sim->time_s() + 1e-9 < r.push_delay_s) {
+    if (!sim->StepControl()) {
+      ADD_FAILURE() << "the simulation stopped before the push";
+      return nullptr;
+    }
+  }
+  if (sim->Push(r.push, &error) == 0) {
+    ADD_FAILURE() << error.message;
+    return nullptr;
+  }
+  return sim;
+}
+
 double Heading(const TrialResult& r) {
   EXPECT_TRUE(r.fell);
   return r.fall_heading_deg.value_or(NAN);
@@ -169,18 +202,9 @@ TEST(PaperActuator, SingleSupportFallsRightAndShapingBendsItForward) {
 // brings the fall within the aim's 20° of 0°. Bounds: 1.5 cm (half the measured excess), 35°.
 TEST(PaperActuator, SingleSupportTriggerStateBoundsTheShapedFallAwayFromForward) {
   const TrialRequest r = ShapedToward(SingleSupport("ideal", SupportAction::kNone), 0.0);
-  SimulationOptions options;
-  options.profile = r.profile;
-  options.controller = r.controller;
-  std::string message;
-  auto sim = Simulation::Create(options, &message);
-  ASSERT_TRUE(sim) << message;
-  ApiError error;
-  ASSERT_TRUE(sim->Reset(r.pose, r.seed, &error)) << error.message;
-  sim->SetTrialMaxTime(r.max_time_s);
-  while (sim->time_s() + 1e-9 < r.push_delay_s) ASSERT_TRUE(sim->StepControl());
-  const Eigen::Vector3d p_W_rest = sim->world().RobotCom();
-  ASSERT_GT(sim->Push(r.push, &error), 0) << error.message;
+  auto sim = PushedTrial(r);
+  ASSERT_TRUE(sim);
+  const Eigen::Vector3d p_W_rest = sim->world().RobotCom();  // pushed, not yet stepped
   const FallController& c = sim->controller();
   for (int i = 0; i < 2000 && !c.shaping_probe().active; ++i) ASSERT_TRUE(sim->StepControl());
   ASSERT_TRUE(c.shaping_probe().active);
@@ -242,21 +266,10 @@ TEST(PaperActuator, SingleSupportShapingToward45BendsTheFall) {
 // plan's consistency with the body, not the outcome (the falls move < 0.5°).
 TEST(PaperActuator, SingleSupportShiftPlansFromTheAnkleAngleTheFootHas) {
   const TrialRequest r = ShapedToward(SingleSupport("ideal", SupportAction::kNone), 45.0);
-  SimulationOptions options;
-  options.profile = r.profile;
-  options.controller = r.controller;
-  std::string message;
-  auto sim = Simulation::Create(options, &message);
-  ASSERT_TRUE(sim) << message;
-  FallControllerParams params = sim->controller().params();
+  FallControllerParams params;
   params.record_shaping_probe = true;
-  sim->controller().SetParams(params);
-  ApiError error;
-  ASSERT_TRUE(sim->SetController(r.controller, &error)) << error.message;
-  ASSERT_TRUE(sim->Reset(r.pose, r.seed, &error)) << error.message;
-  sim->SetTrialMaxTime(r.max_time_s);
-  while (sim->time_s() + 1e-9 < r.push_delay_s) ASSERT_TRUE(sim->StepControl());
-  ASSERT_GT(sim->Push(r.push, &error), 0) << error.message;
+  auto sim = PushedTrial(r, &params);
+  ASSERT_TRUE(sim);
   const FallController& c = sim->controller();
   for (int i = 0; i < 2000 && !c.shaping_probe().active; ++i) ASSERT_TRUE(sim->StepControl());
   ASSERT_TRUE(c.shaping_probe().active);
