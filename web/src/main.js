@@ -250,6 +250,11 @@ conn.on('event', (ev) => {
 });
 
 async function onTrialDone(ev) {
+  const showLive = (trial) => {
+    if (!trial || trial.source !== 'live') return;
+    app.status.setLastFall(trial);
+    if (!app.trials.replay) app.objects.setHit(trial.objects_hit ?? []);
+  };
   let trial = null;
   if (ev.trial_id !== undefined) {
     try {
@@ -258,12 +263,11 @@ async function onTrialDone(ev) {
       trial = null;
     }
   }
+  // The fall's result at once, not after the list reload (8 trials' details: seconds on a slow
+  // machine, while the status already says fallen).
+  showLive(trial);
   const newest = await app.trials.refresh();
-  trial = trial ?? newest;
-  if (trial && trial.source === 'live') {
-    app.status.setLastFall(trial);
-    if (!app.trials.replay) app.objects.setHit(trial.objects_hit ?? []);
-  }
+  if (!trial) showLive(newest);
 }
 
 // ---------------------------------------------------------------- render loop

@@ -208,3 +208,33 @@ test('place mode: the banner\'s keys are readable; an object placed on the centr
   await context.close();
   await api(server, 'PUT', '/api/v1/objects', { objects: [] });
 });
+
+test('the Last fall box shows a live fall as soon as its result is read, not after the list reload', { timeout: 240000 }, async () => {
+  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true });
+  let holding = false;
+  let release = null;
+  const released = new Promise((resolve) => { release = resolve; });
+  const { page, context, consoleErrors } = await openViewer(browser, server, {
+    beforeGoto: (p) => p.route((u) => new URL(u).pathname === '/api/v1/trials', async (route) => {
+      if (!holding || route.request().method() !== 'GET') return route.continue();
+      await released;  // the list reload is slow (here: held until the test has looked)
+      await route.continue();
+    }),
+  });
+  await page.waitForTimeout(1500);  // the page's own first list load is through
+  holding = true;
+  const before = (await api(server, 'GET', '/api/v1/trials')).trials.length;
+  await page.click('#push-btn');
+  const trial = await until(async () => {
+    const l = (await api(server, 'GET', '/api/v1/trials')).trials;
+    return l.length > before ? l[0] : null;
+  }, { timeout_ms: 90000, what: 'the live fall' });
+  await until(() => page.evaluate((id) => window.safefall.lastFall?.id === id, trial.id),
+    { timeout_ms: 20000, what: `the Last fall box on trial ${trial.id} while the list reload is still out` });
+  assert.match(await page.textContent('#last-fall'), new RegExp(`trial #${trial.id}\\)`));
+  release();
+  await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'then the table' });
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+});
