@@ -288,7 +288,7 @@ export class Overlays {
 
   // auto's candidates [{action, inertia_shaping, predicted_heading_deg, clearance_m, chosen}] from
   // the CoM ground point origin_W (or [] to hide them). Each arrow is labelled with its number in
-  // the status panel's table (✔ the chosen one); candidates predicted within
+  // the status panel's table (✔ the chosen one, with its clearance); candidates predicted within
   // candidateLabelMerge_deg of each other share one label ("✔4·9·2"): up to ten names at one
   // heading were unreadable on top of each other. The labels sit at candidateLabelRadius_m, inside
   // the no-action / predicted / target labels.
@@ -320,11 +320,15 @@ export class Overlays {
       group.userData.chosen = !!c.chosen;
       g.add(group);
       this.candidates_.push(group);
-      shown.push({ n: i + 1, chosen: !!c.chosen, heading: c.predicted_heading_deg });
+      shown.push({ n: i + 1, chosen: !!c.chosen, heading: c.predicted_heading_deg, clearance_m: c.clearance_m });
     });
     for (const cluster of clusterByHeading(shown, this.config_.candidateLabelMerge_deg)) {
       cluster.sort((p, q) => (q.chosen - p.chosen) || (p.n - q.n));
-      const text = cluster.map((c) => `${c.chosen ? '✔' : ''}${c.n}`).join('·');
+      // The chosen one carries its predicted clearance (issue 15: the chosen direction and its
+      // clearance in the overlay); the others' are in the status table.
+      const chosen = cluster[0].chosen && Number.isFinite(cluster[0].clearance_m)
+        ? ` ${cluster[0].clearance_m.toFixed(2)} m` : '';
+      const text = cluster.map((c) => `${c.chosen ? '✔' : ''}${c.n}`).join('·') + chosen;
       const label = labelSprite(text, cluster[0].chosen ? '#0b7285' : '#1098ad');
       const [dx, dy] = directionFromHeadingDeg(meanHeadingDeg(cluster.map((c) => c.heading)));
       const R = this.config_.candidateLabelRadius_m;

@@ -162,6 +162,9 @@ test('auto among objects: each candidate named (shaped or not) and numbered, lab
     await page.waitForTimeout(1500);
     const rects = await page.evaluate(() => window.safefall.directionLabelRects());
     assert.ok(rects.length >= 2, `${view}: labels ${JSON.stringify(rects)}`);
+    // The chosen candidate's label carries its predicted clearance ("✔2 0.08 m").
+    assert.ok(rects.some((r) => /^✔\d+.* -?\d+\.\d\d m$/.test(r.text)),
+      `${view}: no chosen label with its clearance in ${JSON.stringify(rects.map((r) => r.text))}`);
     for (let i = 0; i < rects.length; i++) {
       for (let j = i + 1; j < rects.length; j++) {
         const a = rects[i], b = rects[j];
