@@ -61,13 +61,13 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
     const int other = 1 - anchor_side_;
     side = force[other] > config_.anchor_switch_ratio * force[anchor_side_] ? other : anchor_side_;
   }
-  // Sole corners in a frame with the torso at the origin and the orientation R (their heights do
-  // not depend on the yaw).
+  // Sole corners in the torso frame, once per tick, and in a frame with the torso at the origin
+  // and the orientation R (their heights do not depend on the yaw).
+  const std::array<std::array<Eigen::Vector3d, 4>, 2> corners_T = {
+      SoleCorners_T(data, model, Side::kLeft), SoleCorners_T(data, model, Side::kRight)};
   auto corners_in = [&](const Eigen::Matrix3d& R, int foot) {
-    const Side s = foot == 0 ? Side::kLeft : Side::kRight;
-    const Eigen::Isometry3d& X_T_A = FootPose_T(data, s);
     std::array<Eigen::Vector3d, 4> c;
-    for (int i = 0; i < 4; ++i) c[i] = R * (X_T_A * model.Sole(s).corners_A[i]);
+    for (int i = 0; i < 4; ++i) c[i] = R * corners_T[foot][i];
     return c;
   };
   // Contact feature: 0–3 the lowest corner, 4 + i the lowest edge (i, i + 1), 8 flat (centre).
@@ -126,8 +126,7 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
 
   const double k = FilterGain(dt, config_.velocity_filter_tau_s);
   // The contact point C in the torso frame (its orientation): it moves there with the joints only.
-  const Side anchor = side == 0 ? Side::kLeft : Side::kRight;
-  const Eigen::Vector3d p_T_C = point_of(SoleCorners_T(data, model, anchor), feature);
+  const Eigen::Vector3d p_T_C = point_of(corners_T[side], feature);
   if (dt > 0.0) {
     if (config_.velocity_from_gyro) {
       // Eq. 10 differentiated with C fixed on the floor: v_T = ω × (p_T − p_C) − R_W_T ṗ_T_C.
@@ -148,8 +147,7 @@ void ImuFsrEstimator::Update(const SensorFrame& sensors, const GroundTruth* /*tr
     }
   }
   last_q_rad_ = sensors.q_rad;
-  last_corners_T_[0] = SoleCorners_T(data, model, Side::kLeft);
-  last_corners_T_[1] = SoleCorners_T(data, model, Side::kRight);
+  last_corners_T_ = corners_T;
   last_p_W_torso_ = p_W_T;
   in.base.p_W_torso = p_W_T;
   in.base.R_W_torso = R_W_T;
