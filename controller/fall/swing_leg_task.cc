@@ -88,8 +88,7 @@ InternalMotion SwingLegTask::MotionBetween(const RobotModel& model, SolverData& 
   auto BodyComs_S = [&](const JointVector& q, auto&& use) {
     UpdateKinematics(model, data, q, KinematicsDetail::kFramesAndCom);
     const Eigen::Isometry3d X_S_T = FootPose_T(data, stance).inverse();
-    for (int i = 0; i < n; ++i)
-      use(i, X_S_T * (data.p_T_body[i] + data.R_T_body[i] * tree[i].p_B_com));
+    for (int i = 0; i < n; ++i) use(i, X_S_T * BodyCom_T(model, data, static_cast<std::size_t>(i)));
   };
   BodyComs_S(q0_rad, [&](int i, const Eigen::Vector3d& p) { p0_S[i] = p; });
   InternalMotion out;

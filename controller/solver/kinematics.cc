@@ -90,7 +90,7 @@ void UpdateKinematics(const RobotModel& model, SolverData& data, const JointVect
     const KinematicBody& k = tree[i];
     const auto b = static_cast<std::size_t>(k.mj_body);
     const Eigen::Matrix3d& R = data.R_T_body[i];
-    const Eigen::Vector3d p = data.p_T_body[i] + R * k.p_B_com;
+    const Eigen::Vector3d p = BodyCom_T(model, data, i);
     data.subtree_mass_kg[b] = k.mass_kg;
     data.subtree_moment_T[b] = k.mass_kg * p;
     if (inertia) {

@@ -75,6 +75,10 @@ FootToFootJacobian ComputeFootToFootJacobian(const RobotModel& model, const Solv
 
 // Whole-body CoM in T / W [m].
 const Eigen::Vector3d& Com_T(const SolverData& data);
+// The CoM of body `i` of RobotModel::KinematicTree() in T (needs the body frames).
+inline Eigen::Vector3d BodyCom_T(const RobotModel& model, const SolverData& data, std::size_t i) {
+  return data.p_T_body[i] + data.R_T_body[i] * model.KinematicTree()[i].p_B_com;
+}
 Eigen::Vector3d Com_W(const SolverData& data, const BasePose& base);
 
 // Whole-body CoM Jacobian (3 × 23) in T: ṗ_com = J θ̇ with `root` held fixed in space. With
