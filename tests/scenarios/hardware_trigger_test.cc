@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <random>
 #include <vector>
 
 #include "tests/scenarios/scenario_util.h"
@@ -53,28 +52,11 @@ TEST(HardwareTrigger, WithinOneTickOfPerfectSensing) {
 // As Scenario.RandomPushesTriggerIfAndOnlyIfTheRobotFalls, in the nao_hardware profile: random
 // short pushes straddling the threshold, standing and in single support.
 TEST(HardwareTrigger, RandomPushesTriggerIfAndOnlyIfTheRobotFalls) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> heading(-180.0, 180.0), force(2.0, 35.0),
-      duration(0.05, 0.3);
-  int survived = 0, fell = 0;
-  for (int i = 0; i < 16; ++i) {
-    TrialRequest req;
+  ExpectRandomPushesTriggerIffFall(5, [](int i, TrialRequest& req) {
     req.pose = i % 4 == 3 ? "single_support_left" : "stand";
-    req.push.heading_deg = heading(rng);
-    req.push.force_N = force(rng);
-    req.push.duration_s = duration(rng);
     req.profile = Profile::NaoHardware();
     req.seed = static_cast<std::uint64_t>(i);
-    TrialResult r;
-    ApiError e;
-    ASSERT_TRUE(RunTrial(req, DefaultModelDir(), &r, &e)) << e.message;
-    EXPECT_EQ(r.trigger_time_s.has_value(), r.fell)
-        << req.pose << " " << req.push.heading_deg << "° " << req.push.force_N << " N "
-        << req.push.duration_s << " s";
-    (r.fell ? fell : survived)++;
-  }
-  EXPECT_GE(survived, 3);  // the sample really straddles the threshold
-  EXPECT_GE(fell, 3);
+  });
 }
 
 }  // namespace

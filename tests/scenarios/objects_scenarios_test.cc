@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "controller/heading.h"
 #include "server/common/build_paths.h"
@@ -62,24 +61,7 @@ namespace {
 // No trigger after pushes the robot survives, and a trigger before every fall: random short
 // pushes (fixed seed, 2–35 N × 0.05–0.3 s, any heading, no release) straddling the threshold.
 TEST(Scenario, RandomPushesTriggerIfAndOnlyIfTheRobotFalls) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> heading(-180.0, 180.0), force(2.0, 35.0),
-      duration(0.05, 0.3);
-  int survived = 0, fell = 0;
-  for (int i = 0; i < 16; ++i) {
-    TrialRequest req;
-    req.push.heading_deg = heading(rng);
-    req.push.force_N = force(rng);
-    req.push.duration_s = duration(rng);
-    TrialResult r;
-    ApiError e;
-    ASSERT_TRUE(RunTrial(req, DefaultModelDir(), &r, &e)) << e.message;
-    EXPECT_EQ(r.trigger_time_s.has_value(), r.fell)
-        << req.push.heading_deg << "° " << req.push.force_N << " N " << req.push.duration_s << " s";
-    (r.fell ? fell : survived)++;
-  }
-  EXPECT_GE(survived, 3);  // the sample really straddles the threshold
-  EXPECT_GE(fell, 3);
+  ExpectRandomPushesTriggerIffFall(3, [](int, TrialRequest&) {});
 }
 
 }  // namespace
