@@ -16,6 +16,7 @@
 
 #include "bench/probe_trial.h"
 #include "controller/fall/fall_controller.h"
+#include "controller/heading.h"
 #include "controller/solver/support_polygon.h"
 #include "server/sim/mujoco_world.h"
 #include "server/sim/simulation.h"
@@ -61,9 +62,9 @@ int Main(int argc, char** argv) {
       for (const Eigen::Vector3d& k : s.sole_corners_W[f]) low[f] = std::min(low[f], k.z());
     std::printf("%.3f %-9s | %5.1f %5.1f | %6.3f %6.3f  %6.3f %6.3f | %+.3f %+.3f | %4.0f %4.0f\n",
                 t_read - t0, std::string(FallPhaseName(c.status().phase)).c_str(),
-                s.lean_rad * 57.2958, lean_true * 57.2958, s.v_W_com.x(), s.v_W_com.y(), v.x(),
-                v.y(), poly.SignedDistance(s.p_W_capture_point), poly.SignedDistance(xi_true),
-                low[0] * 1e3, low[1] * 1e3);
+                s.lean_rad * kDegPerRad, lean_true * kDegPerRad, s.v_W_com.x(), s.v_W_com.y(),
+                v.x(), v.y(), poly.SignedDistance(s.p_W_capture_point),
+                poly.SignedDistance(xi_true), low[0] * 1e3, low[1] * 1e3);
   }
   mj_deleteData(scratch);
   return 0;
