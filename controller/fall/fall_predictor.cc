@@ -17,22 +17,44 @@ double FallPredictor::LipmTimeToDistance_s(double xi_offset_m, double distance_m
   return std::log(distance_m / xi_offset_m) / omega_1_s;
 }
 
+VertexHeights VertexHeightsOf(const SupportPolygon& polygon,
+                              std::span<const Eigen::Vector3d> points_W, double ground_z_m) {
+  VertexHeights out;
+  for (int i = 0; i < polygon.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& p : points_W) {
+      const double d = (p.head<2>() - polygon.vertex(i)).squaredNorm();
+      if (d < best) {
+        best = d;
+        out.height_m[static_cast<std::size_t>(i)] = p.z() - ground_z_m;
+      }
+    }
+  }
+  return out;
+}
+
 FallPrediction FallPredictor::Predict(const SupportPolygon& polygon,
                                       const FallPredictorInput& in) const {
-  return Run(polygon, in, config_.horizon_s, nullptr);
+  return Run(polygon, in, nullptr, config_.horizon_s, nullptr);
+}
+
+FallPrediction FallPredictor::Predict(const SupportPolygon& polygon, const FallPredictorInput& in,
+                                      const VertexHeights* heights) const {
+  return Run(polygon, in, heights, config_.horizon_s, nullptr);
 }
 
 bool FallPredictor::Propagate(const SupportPolygon& polygon, const FallPredictorInput& in,
                               double duration_s, Eigen::Vector3d& p_W_com_out,
                               Eigen::Vector3d& v_W_com_out) const {
-  const FallPrediction p = Run(polygon, in, duration_s, &v_W_com_out);
+  const FallPrediction p = Run(polygon, in, nullptr, duration_s, &v_W_com_out);
   if (!p.valid) return false;
   p_W_com_out = p.p_W_com_end;
   return true;
 }
 
 FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredictorInput& in,
-                                  double stop_after_s, Eigen::Vector3d* v_out) const {
+                                  const VertexHeights* heights, double stop_after_s,
+                                  Eigen::Vector3d* v_out) const {
   ++runs_;
   FallPrediction out;
   if (polygon.empty()) return out;
@@ -92,6 +114,18 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
       }
     }
   }
+  // A tilted sole: an edge with one end raised off the floor is carried by its lower end alone.
+  auto height = [&](int i) {
+    return heights ? heights->height_m[static_cast<std::size_t>(i)] : 0.0;
+  };
+  if (heights && edge >= 0) {
+    const int a = edge, b = (edge + 1) % n;
+    if (std::max(height(a), height(b)) > config_.raised_vertex_m) {
+      vertex = height(a) <= height(b) ? a : b;
+      pivot = polygon.vertex(vertex);
+      edge = -1;
+    }
+  }
   out.valid = true;
   out.p_W_pivot = pivot;
   out.pivot_is_vertex = vertex >= 0;
@@ -123,9 +157,9 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
   if (vertex >= 0 && n >= 2) {
     const int prev = (vertex + n - 1) % n, next = (vertex + 1) % n;
     const Eigen::Vector2d dp = polygon.vertex(prev) - pivot, dn = polygon.vertex(next) - pivot;
-    adj_offset[0] = Eigen::Vector3d(dp.x(), dp.y(), 0.0);
+    adj_offset[0] = Eigen::Vector3d(dp.x(), dp.y(), height(prev) - height(vertex));
     adj_edge[0] = prev;  // edge prev → vertex
-    adj_offset[1] = Eigen::Vector3d(dn.x(), dn.y(), 0.0);
+    adj_offset[1] = Eigen::Vector3d(dn.x(), dn.y(), height(next) - height(vertex));
     adj_edge[1] = vertex;  // edge vertex → next
     if (n == 2) adj_edge = {0, 0};
   }
@@ -208,6 +242,7 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
           hinge = true;
           out.contact_changed = true;
           e = EdgeAxis(adj_edge[k]);
+
           w = e * w.dot(e);
           start_hinge();
           hinge_angle_rad = 0.0;

@@ -15,6 +15,13 @@
 // motion continues as a hinge (the off-axis rate is lost). Integrated (semi-implicit Euler) until
 // the CoM drops below the fallen height, like the trial's fall end.
 //
+// A sole that is not flat on the floor (a push tips the feet onto their toes before the trigger):
+// with the vertices' heights above the floor given, an edge with a raised end is no hinge — the
+// robot turns about its lower end, a corner — and the adjacent vertices touch down from their
+// true heights. A foot on its toes, its CoM behind the toe and the push gone, so first rolls back
+// onto its heel and then falls over the edge it re-landed on (the paper's lift, Fig. 9: sideways,
+// without the forward lean the push gave).
+//
 // Output heading: of the CoM displacement from `p_W_origin` (the CoM before the push) to the
 // predicted CoM at the fall end — the quantity the trial measures.
 //
@@ -23,7 +30,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
+#include <span>
 
 #include "controller/solver/support_polygon.h"
 
@@ -39,7 +48,18 @@ struct FallPredictorConfig {
   bool hinge_needs_com_over_edge = true;  // an edge is a hinge only with the CoM over it
   bool use_body_inertia = true;           // I_P = I_G + point mass term (false: point mass only)
   double relanding_angle_rad = 0.002;     // hinge rotated back this far: the sole re-lands
+  double raised_vertex_m = 0.003;         // a vertex this far above the floor is not in contact
 };
+
+// Heights above the floor [m] of a polygon's vertices, in its vertex order (VertexHeightsOf).
+struct VertexHeights {
+  std::array<double, SupportPolygon::kMaxVertices> height_m{};
+};
+
+// The heights of `polygon`'s vertices from the 3-D points it was built on (each vertex takes the
+// height of the point nearest to it in x-y), above `ground_z_m`.
+VertexHeights VertexHeightsOf(const SupportPolygon& polygon,
+                              std::span<const Eigen::Vector3d> points_W, double ground_z_m);
 
 struct FallPrediction {
   bool valid = false;  // a pivot could be found (non-empty polygon, CoM state given)
@@ -68,6 +88,9 @@ class FallPredictor {
   const FallPredictorConfig& config() const { return config_; }
 
   FallPrediction Predict(const SupportPolygon& polygon, const FallPredictorInput& in) const;
+  // The same with the vertices' heights above the floor (a tilted sole; null = all on the floor).
+  FallPrediction Predict(const SupportPolygon& polygon, const FallPredictorInput& in,
+                         const VertexHeights* heights) const;
 
   // Same model, stopped after `duration_s`: the CoM position and velocity then (used to state
   // where the robot will be when a step lands). Returns false without a pivot.
@@ -84,7 +107,8 @@ class FallPredictor {
 
  private:
   FallPrediction Run(const SupportPolygon& polygon, const FallPredictorInput& in,
-                     double stop_after_s, Eigen::Vector3d* v_out) const;
+                     const VertexHeights* heights, double stop_after_s,
+                     Eigen::Vector3d* v_out) const;
   FallPredictorConfig config_;
   mutable std::uint64_t runs_ = 0;  // one controller = one thread (not shared)
 };

@@ -262,8 +262,12 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
   if (!CarriesLoad(s, OtherSide(swing), predictor_->config().ground_z_m))
     return PlanNone(in, shaping);
   SupportPolygon stance;
-  const auto corners = CornersXY(s.sole_corners_W[Index(OtherSide(swing))]);
+  const std::array<Eigen::Vector3d, 4>& corners_W = s.sole_corners_W[Index(OtherSide(swing))];
+  const auto corners = CornersXY(corners_W);
   (void)stance.SetConvexHull(corners);
+  const double ground_z_m = predictor_->config().ground_z_m;
+  // The stance sole as it is (tipped onto its toes by the push, it first rolls back onto its heel).
+  VertexHeights heights = VertexHeightsOf(stance, corners_W, ground_z_m);
   SupportPlan plan;
   plan.action = swing == Side::kLeft ? SupportAction::kLiftLeft : SupportAction::kLiftRight;
   plan.swing = swing;
@@ -283,15 +287,20 @@ SupportPlan SupportPlanner::PlanLift(Side swing, const PlannerInput& in, bool sh
   const InternalMotion& motion = in.lift_motion[Index(swing)];
   if (config_.model_swing_reaction && motion.valid && !(plan.shaping && in.shaping.moves_com)) {
     const SwingPivot pivot =
-        SwingPivotOf(stance, search_predictor_.Predict(stance, p), predictor_->config().ground_z_m);
+        SwingPivotOf(stance, search_predictor_.Predict(stance, p, &heights), ground_z_m);
     SwingReaction reaction = ComputeReaction(motion, pivot, p, config_.swing_spin_fraction);
     reaction.dp_W_com.z() = 0.0;  // the fallen-height test stays on the measured CoM height
     p = ApplySwingReaction(p, pivot, reaction);
     std::array<Eigen::Vector2d, 4> spun;
-    for (int i = 0; i < 4; ++i) spun[i] = SpinAboutPivot(corners[i], pivot, reaction);
+    std::array<Eigen::Vector3d, 4> spun_W;
+    for (int i = 0; i < 4; ++i) {
+      spun[i] = SpinAboutPivot(corners[i], pivot, reaction);
+      spun_W[i] << spun[i], corners_W[i].z();
+    }
     (void)stance.SetConvexHull(spun);
+    heights = VertexHeightsOf(stance, spun_W, ground_z_m);
   }
-  plan.prediction = predictor_->Predict(stance, p);
+  plan.prediction = predictor_->Predict(stance, p, &heights);
   plan.prediction.time_to_fall_s += config_.lift_unload_time_s;
   Finish(plan, in);
   StorePolygon(stance, plan);

@@ -103,16 +103,24 @@ TEST(PaperActuator, NoControlFallsForward) {
 }
 
 // (2) Lifting a foot: falls to the lifted side (paper ≈ 90°); aim ≥ 75°, and not past 110°.
+// Predicted within 6°: the push has tipped the stance foot onto its toes (7°), so the robot
+// first rolls back onto its heel and then falls over the inner edge (FallPredictor's tilted
+// sole). Measured 2.8° (ideal) and 0.3° / 0.5° (nao_hardware); on the sole taken flat the
+// prediction kept the push's forward lean: 11.5° and 7.3° / 8.8° off.
 TEST(PaperActuator, LiftingAFootFallsToTheLiftedSide) {
   for (const char* profile : kProfiles) {
-    const double right = Heading(RunScenario(Standing(profile, SupportAction::kLiftRight),
-                                             std::string("act_e2_lift_right_") + profile));
-    const double left = Heading(RunScenario(Standing(profile, SupportAction::kLiftLeft),
-                                            std::string("act_e2_lift_left_") + profile));
+    const TrialResult r = RunScenario(Standing(profile, SupportAction::kLiftRight),
+                                      std::string("act_e2_lift_right_") + profile);
+    const TrialResult l = RunScenario(Standing(profile, SupportAction::kLiftLeft),
+                                      std::string("act_e2_lift_left_") + profile);
+    const double right = Heading(r), left = Heading(l);
     EXPECT_GE(right, 75.0) << profile;
     EXPECT_LE(right, 110.0) << profile;
     EXPECT_LE(left, -75.0) << profile;
     EXPECT_GE(left, -110.0) << profile;
+    ASSERT_TRUE(r.predicted_heading_deg && l.predicted_heading_deg) << profile;
+    EXPECT_LE(HeadingDistanceDeg(*r.predicted_heading_deg, right), 6.0) << profile;
+    EXPECT_LE(HeadingDistanceDeg(*l.predicted_heading_deg, left), 6.0) << profile;
   }
 }
 

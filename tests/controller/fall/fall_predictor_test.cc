@@ -92,6 +92,49 @@ TEST(FallPredictor, AnEdgeIsAHingeOnlyWithTheComOverIt) {
   EXPECT_LT(c.heading_deg, 170.0) << "about the corner: back and to the right";
 }
 
+// A foot the push has tipped onto its toes (7°: the heel corners 18 mm up), the push gone, the
+// CoM 3.4 cm behind the toe and 1 cm right of the inner edge (the other foot lifted): the robot
+// first rolls back about the toe's inner corner until the heel lands, then falls over the inner
+// edge — with the CoM moved back by about its height × sin 7° (≈ 3.4 cm). On the sole taken flat
+// the inner edge is a hinge from the start and the CoM keeps its x: the paper's lift measured 88°
+// and was predicted 76° that way (docs/reproduction.md, e2).
+TEST(FallPredictor, AFootOnItsToesRollsBackOntoItsHeelBeforeItFalls) {
+  const FallPredictorInput in = State({0.066, -0.01, 0.275}, {0.07, 0, 0});
+  const SupportPolygon foot = Foot();
+  const double heel_z_m = 0.15 * std::sin(7.0 * M_PI / 180.0);
+  const std::array<Eigen::Vector3d, 4> corners_W = {
+      Eigen::Vector3d(-0.05, 0.09, heel_z_m), Eigen::Vector3d(-0.05, 0.0, heel_z_m),
+      Eigen::Vector3d(0.1, 0.0, 0.0), Eigen::Vector3d(0.1, 0.09, 0.0)};
+  const VertexHeights heights = VertexHeightsOf(foot, corners_W, 0.0);
+  const FallPredictor predictor;
+  const FallPrediction flat = predictor.Predict(foot, in);
+  const FallPrediction tipped = predictor.Predict(foot, in, &heights);
+  ASSERT_TRUE(flat.falls);
+  ASSERT_TRUE(tipped.falls);
+  EXPECT_FALSE(flat.pivot_is_vertex) << "flat: the inner edge is the hinge";
+  EXPECT_TRUE(tipped.pivot_is_vertex) << "tipped: the toe's inner corner carries it";
+  EXPECT_NEAR(tipped.p_W_pivot.x(), 0.1, 1e-9);
+  EXPECT_NEAR(tipped.p_W_pivot.y(), 0.0, 1e-9);
+  EXPECT_TRUE(tipped.contact_changed) << "the heel lands";
+  EXPECT_LT(std::abs(flat.p_W_com_end.x() - 0.066), 0.005);
+  const double back_m = 0.066 - tipped.p_W_com_end.x();
+  EXPECT_GT(back_m, 0.02);
+  EXPECT_LT(back_m, 0.045);
+  EXPECT_GT(tipped.heading_deg, 92.0) << "to the right and a little back";
+}
+
+// Heights all on the floor change nothing: the same prediction as without heights.
+TEST(FallPredictor, AFlatSoleWithHeightsPredictsAsWithout) {
+  const FallPredictorInput in = State({0.09, -0.015, 0.27}, {0.05, 0, 0});
+  const VertexHeights flat{};
+  const FallPredictor predictor;
+  const FallPrediction a = predictor.Predict(Foot(), in);
+  const FallPrediction b = predictor.Predict(Foot(), in, &flat);
+  EXPECT_EQ(a.heading_deg, b.heading_deg);
+  EXPECT_EQ(a.time_to_fall_s, b.time_to_fall_s);
+  EXPECT_EQ(a.contact_changed, b.contact_changed);
+}
+
 // An edge whose segment the CoM does not lie over is not taken as the hinge at the start either:
 // the pivot is its nearer end.
 TEST(FallPredictor, APivotEdgeBeyondTheComIsItsNearCorner) {
