@@ -33,11 +33,6 @@ VertexHeights VertexHeightsOf(const SupportPolygon& polygon,
   return out;
 }
 
-FallPrediction FallPredictor::Predict(const SupportPolygon& polygon,
-                                      const FallPredictorInput& in) const {
-  return Run(polygon, in, nullptr, config_.horizon_s, nullptr);
-}
-
 FallPrediction FallPredictor::Predict(const SupportPolygon& polygon, const FallPredictorInput& in,
                                       const VertexHeights* heights) const {
   return Run(polygon, in, heights, config_.horizon_s, nullptr);
@@ -114,18 +109,42 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
       }
     }
   }
-  // A tilted sole: an edge with one end raised off the floor is carried by its lower end alone.
-  auto height = [&](int i) {
-    return heights ? heights->height_m[static_cast<std::size_t>(i)] : 0.0;
-  };
-  if (heights && edge >= 0) {
+  // A tilted sole. Heights count from the lowest vertex, and a vertex within raised_vertex_m of it
+  // is on the floor (contact penetration differs by a millimetre or two under a lean). An edge
+  // with one end raised is carried by its lower end alone. If the flat model's pivot is itself up
+  // (a raised corner, or an edge with both ends raised: a fall toward the raised side, which
+  // re-lands the sole and then tips over the side it re-landed on), or a height is not finite,
+  // the sole is taken flat.
+  std::array<double, SupportPolygon::kMaxVertices> h_m{};
+  bool tilted = false;
+  if (heights) {
+    double h_min = std::numeric_limits<double>::infinity();
+    bool finite = true;
+    for (int i = 0; i < n; ++i) {
+      const double h = heights->height_m[static_cast<std::size_t>(i)];
+      finite = finite && std::isfinite(h);
+      h_min = std::min(h_min, h);
+    }
+    for (int i = 0; finite && i < n; ++i) {
+      const double h = heights->height_m[static_cast<std::size_t>(i)] - h_min;
+      h_m[static_cast<std::size_t>(i)] = h > config_.raised_vertex_m ? h : 0.0;
+      tilted = tilted || h > config_.raised_vertex_m;
+    }
+    tilted = tilted && finite;
+  }
+  auto height = [&](int i) { return h_m[static_cast<std::size_t>(i)]; };
+  if (tilted && vertex >= 0 && height(vertex) > 0.0) tilted = false;
+  if (tilted && edge >= 0) {
     const int a = edge, b = (edge + 1) % n;
-    if (std::max(height(a), height(b)) > config_.raised_vertex_m) {
+    if (height(a) > 0.0 && height(b) > 0.0) {
+      tilted = false;
+    } else if (height(a) > 0.0 || height(b) > 0.0) {
       vertex = height(a) <= height(b) ? a : b;
       pivot = polygon.vertex(vertex);
       edge = -1;
     }
   }
+  if (!tilted) h_m.fill(0.0);
   out.valid = true;
   out.p_W_pivot = pivot;
   out.pivot_is_vertex = vertex >= 0;

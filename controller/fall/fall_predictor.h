@@ -16,11 +16,13 @@
 // the CoM drops below the fallen height, like the trial's fall end.
 //
 // A sole that is not flat on the floor (a push tips the feet onto their toes before the trigger):
-// with the vertices' heights above the floor given, an edge with a raised end is no hinge — the
-// robot turns about its lower end, a corner — and the adjacent vertices touch down from their
-// true heights. A foot on its toes, its CoM behind the toe and the push gone, so first rolls back
-// onto its heel and then falls over the edge it re-landed on (the paper's lift, Fig. 9: sideways,
-// without the forward lean the push gave).
+// with the vertices' heights given (counted from the lowest; within raised_vertex_m = on the
+// floor), an edge with a raised end is no hinge — the robot turns about its lower end, a corner —
+// and the adjacent vertices touch down from their true heights. A foot on its toes, its CoM
+// behind the toe and the push gone, so first rolls back onto its heel and then falls over the
+// edge it re-landed on (the paper's lift, Fig. 9: sideways, without the forward lean the push
+// gave). A fall toward the raised side (the flat model's pivot is up) is predicted on the sole
+// taken flat, as are heights that are not finite.
 //
 // Output heading: of the CoM displacement from `p_W_origin` (the CoM before the push) to the
 // predicted CoM at the fall end — the quantity the trial measures.
@@ -48,7 +50,7 @@ struct FallPredictorConfig {
   bool hinge_needs_com_over_edge = true;  // an edge is a hinge only with the CoM over it
   bool use_body_inertia = true;           // I_P = I_G + point mass term (false: point mass only)
   double relanding_angle_rad = 0.002;     // hinge rotated back this far: the sole re-lands
-  double raised_vertex_m = 0.003;         // a vertex this far above the floor is not in contact
+  double raised_vertex_m = 0.003;         // a vertex this far above the lowest is off the floor
 };
 
 // Heights above the floor [m] of a polygon's vertices, in its vertex order (VertexHeightsOf).
@@ -87,10 +89,9 @@ class FallPredictor {
   explicit FallPredictor(const FallPredictorConfig& config = {}) : config_(config) {}
   const FallPredictorConfig& config() const { return config_; }
 
-  FallPrediction Predict(const SupportPolygon& polygon, const FallPredictorInput& in) const;
-  // The same with the vertices' heights above the floor (a tilted sole; null = all on the floor).
+  // `heights`: the vertices' heights (a tilted sole; null = all on the floor).
   FallPrediction Predict(const SupportPolygon& polygon, const FallPredictorInput& in,
-                         const VertexHeights* heights) const;
+                         const VertexHeights* heights = nullptr) const;
 
   // Same model, stopped after `duration_s`: the CoM position and velocity then (used to state
   // where the robot will be when a step lands). Returns false without a pivot.

@@ -18,13 +18,14 @@ for heading in "## Table I" "## Paper vs ours" "## (1)" "## (2)" "## (3)" "## (4
 done
 # A generated number in the paper-vs-ours table (measured with its prediction).
 grep -Eq "^\| e2 \| lift_right \|.*\| -?[0-9]+° \(-?[0-9]+°\)" "$report"
-# Every row that misses its aim (✗ in the paper-vs-ours table) is named in the known gaps.
+# Every row that misses its aim (✗ or a failed trial in the paper-vs-ours table) is named in the
+# known gaps.
 gaps="$(sed -n '/^## Not reproduced/,$p' "$report")"
 while IFS='|' read -r _ exp row _; do
   exp="$(xargs <<<"$exp")"
   row="$(xargs <<<"$row")"
   grep -qF "* $exp $row, " <<<"$gaps" || { echo "miss not explained: $exp $row" >&2; exit 1; }
-done < <(sed -n '/^## Paper vs ours/,/^## (1)/p' "$report" | grep '^| e[0-9]' | grep '✗')
+done < <(sed -n '/^## Paper vs ours/,/^## (1)/p' "$report" | grep '^| e[0-9]' | grep -E '✗|failed')
 for e in e1 e2 e3 e4 e5; do
   for p in ideal nao_hardware; do
     svg="$tmp/img/reproduction_${e}_${p}.svg"

@@ -123,16 +123,46 @@ TEST(FallPredictor, AFootOnItsToesRollsBackOntoItsHeelBeforeItFalls) {
   EXPECT_GT(tipped.heading_deg, 92.0) << "to the right and a little back";
 }
 
-// Heights all on the floor change nothing: the same prediction as without heights.
-TEST(FallPredictor, AFlatSoleWithHeightsPredictsAsWithout) {
-  const FallPredictorInput in = State({0.09, -0.015, 0.27}, {0.05, 0, 0});
-  const VertexHeights flat{};
+// Heights that do not tip the sole change nothing: the same prediction as without heights —
+// corners within raised_vertex_m (3 mm) of the lowest (contact penetration under a lean), a sole
+// lifted evenly, a fall toward the raised side (a foot on its toes falling back: the pivot the
+// flat model picks is up), heights that are not finite.
+TEST(FallPredictor, HeightsThatDoNotTipTheSolePredictAsWithout) {
   const FallPredictor predictor;
-  const FallPrediction a = predictor.Predict(Foot(), in);
-  const FallPrediction b = predictor.Predict(Foot(), in, &flat);
-  EXPECT_EQ(a.heading_deg, b.heading_deg);
-  EXPECT_EQ(a.time_to_fall_s, b.time_to_fall_s);
-  EXPECT_EQ(a.contact_changed, b.contact_changed);
+  auto heights = [](double a, double b, double c, double d) {
+    VertexHeights h;
+    h.height_m[0] = a;
+    h.height_m[1] = b;
+    h.height_m[2] = c;
+    h.height_m[3] = d;
+    return h;
+  };
+  const double heel_m = 0.018;  // a foot 7° on its toes (vertices 0, 1 are the heel's)
+  struct Case {
+    const char* what;
+    FallPredictorInput in;
+    VertexHeights h;
+  };
+  const Case cases[] = {
+      {"mm apart, corner pivot", State({0.09, -0.015, 0.27}, {0.05, 0, 0}),
+       heights(0.001, 0.0, 0.002, 0.0005)},
+      {"mm apart, edge pivot", State({0.09, 0.045, 0.27}, {0.2, 0, 0}),
+       heights(0.0025, 0.0, 0.001, 0.002)},
+      {"lifted evenly", State({0.09, -0.015, 0.27}, {0.05, 0, 0}),
+       heights(0.004, 0.004, 0.004, 0.004)},
+      {"toward the raised heel", State({-0.02, -0.005, 0.27}, {-0.3, 0.1, 0}),
+       heights(heel_m, heel_m, 0.0, 0.0)},
+      {"not finite", State({0.09, -0.015, 0.27}, {0.05, 0, 0}),
+       heights(heel_m, std::nan(""), 0.0, 0.0)},
+  };
+  for (const Case& c : cases) {
+    const FallPrediction a = predictor.Predict(Foot(), c.in);
+    const FallPrediction b = predictor.Predict(Foot(), c.in, &c.h);
+    EXPECT_EQ(a.heading_deg, b.heading_deg) << c.what;
+    EXPECT_EQ(a.time_to_fall_s, b.time_to_fall_s) << c.what;
+    EXPECT_EQ(a.pivot_is_vertex, b.pivot_is_vertex) << c.what;
+    EXPECT_EQ(a.contact_changed, b.contact_changed) << c.what;
+  }
 }
 
 // An edge whose segment the CoM does not lie over is not taken as the hinge at the start either:
