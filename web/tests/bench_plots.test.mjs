@@ -4,25 +4,17 @@
 // line style and its number as a second cue; the legend scrolls; hover readouts; objects and the
 // target drawn in the CoM-track plot; the replayed trial highlighted; auto's candidates explained
 // (panel + overlay arrows) once the server reports them.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
 const kPush = { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true };
 const kVase = { name: 'vase', x_m: 0.35, y_m: 0.0, radius_m: 0.06, height_m: 0.3 };
 
 test('reset clears the trace (no leftover segment); distinct tick labels; hover readout on the time plot', { timeout: 180000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   await page.click('#push-btn');
   await until(async () => (await page.textContent('#st-phase')) === 'fallen', { timeout_ms: 60000, what: 'fallen' });
   await page.waitForTimeout(400);
@@ -60,17 +52,17 @@ test('reset clears the trace (no leftover segment); distinct tick labels; hover 
 });
 
 test('CoM-track plot: a colour per trial + second cue, scrolling legend, hover, objects, target, replay highlight', { timeout: 300000 }, async () => {
-  await api(server, 'PUT', '/api/v1/objects', { objects: [kVase] });
-  await api(server, 'PUT', '/api/v1/controller', { support_action: 'lift_right', inertia_shaping: false, target_heading_deg: 60, enabled: true });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [kVase] });
+  await api(suite.server, 'PUT', '/api/v1/controller', { support_action: 'lift_right', inertia_shaping: false, target_heading_deg: 60, enabled: true });
   // Nine trials of one strategy: they must still look different.
   const ids = [];
   for (let i = 0; i < 9; i++) {
-    const t = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6, objects: [kVase],
+    const t = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6, objects: [kVase],
       push: { ...kPush, heading_deg: -20 + 5 * i },
       controller: { support_action: 'lift_right', inertia_shaping: false, target_heading_deg: 60, enabled: true } });
     ids.push(t.id);
   }
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1024, height: 700 });
+  const { page, context, consoleErrors } = await suite.open({ width: 1024, height: 700 });
   await until(() => page.evaluate((n) => document.querySelectorAll('#track-legend li[data-id]').length >= n, 8), { what: 'legend entries' });
   const legend = await page.$$eval('#track-legend li[data-id]', (lis) => lis.map((li) => ({
     id: Number(li.dataset.id), color: li.querySelector('line').getAttribute('stroke'), dash: li.querySelector('line').getAttribute('stroke-dasharray'), text: li.textContent })));
@@ -98,7 +90,7 @@ test('CoM-track plot: a colour per trial + second cue, scrolling legend, hover, 
   }, vp);
   assert.ok(pixel[3] > 50, `nothing drawn at the vase's place: ${pixel}`);
   // Hover readout on a track point: the newest trial's end point.
-  const newest = await api(server, 'GET', `/api/v1/trials/${ids[8]}`);
+  const newest = await api(suite.server, 'GET', `/api/v1/trials/${ids[8]}`);
   const end = newest.com_track[newest.com_track.length - 1];
   const ep = await page.evaluate(([x, y]) => window.safefall.trackPlotScreenOf(x, y), [end[1], end[2]]);
   await page.mouse.move(ep.x, ep.y);
@@ -110,22 +102,22 @@ test('CoM-track plot: a colour per trial + second cue, scrolling legend, hover, 
   assert.equal(await page.getAttribute(`#trials-table tr[data-id="${ids[8]}"]`, 'class'), 'selected');
   await screenshot(page, 'bench_track_plot_1024');
   await page.click('#replay-exit');
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
 
 test('auto explained: the candidates it weighed, the chosen one highlighted, as overlay arrows', { timeout: 180000 }, async (t) => {
-  await api(server, 'PUT', '/api/v1/objects', { objects: [kVase] });
-  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6, objects: [kVase], push: kPush,
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [kVase] });
+  const trial = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6, objects: [kVase], push: kPush,
     controller: { support_action: 'auto', inertia_shaping: false, target_heading_deg: null, enabled: true } });
   if (!Array.isArray(trial.plan_candidates)) {
     t.skip('the server does not report auto\'s candidates yet (trial result has no `plan_candidates`)');
-    await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+    await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
     return;
   }
   assert.ok(trial.plan_candidates.length >= 2, 'auto weighs more than one candidate');
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'listed' });
   await page.click(`#trials-table tr[data-id="${trial.id}"]`);
   await until(() => page.isVisible('#auto-candidates'), { what: 'candidates panel' });
@@ -141,7 +133,7 @@ test('auto explained: the candidates it weighed, the chosen one highlighted, as 
   assert.equal(arrows.length, trial.plan_candidates.filter((c) => Number.isFinite(c.predicted_heading_deg)).length);
   assert.equal(arrows.filter((a) => a.chosen).length, 1);
   await screenshot(page, 'bench_auto_candidates');
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });

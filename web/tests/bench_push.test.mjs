@@ -4,27 +4,19 @@
 // and the default scene has no object; a push is only made from a standing robot (the API refuses
 // one on a fallen robot with 409; the page offers "Reset and push"); the live phase ends with the
 // trial; presets; the self-describing trial table and its JSON / CSV export with the same fields.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
-const newestLive = async () => (await api(server, 'GET', '/api/v1/trials')).trials.find((t) => t.source === 'live') ?? null;
+const newestLive = async () => (await api(suite.server, 'GET', '/api/v1/trials')).trials.find((t) => t.source === 'live') ?? null;
 
 test('defaults: the paper\'s push, no object; fallen robot → 409 and "Reset and push"; phase ends with the trial', { timeout: 240000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   // No object unless the user places one.
-  assert.deepEqual((await api(server, 'GET', '/api/v1/objects')).objects, []);
+  assert.deepEqual((await api(suite.server, 'GET', '/api/v1/objects')).objects, []);
   assert.match(await page.textContent('#object-list'), /No objects/);
   // The default push is the paper's first experiment: the linear actuator's rod from behind
   // (0.1 m/s, stroke 0.2 m, out at most 3 s), retracted at the trigger (docs/reproduction.md).
@@ -47,7 +39,7 @@ test('defaults: the paper\'s push, no object; fallen robot → 409 and "Reset an
   }
   // lift_right, then Push with the defaults: the fall bends toward the robot's right.
   await page.selectOption('#support-action', 'lift_right');
-  await until(async () => (await api(server, 'GET', '/api/v1/controller')).support_action === 'lift_right', { what: 'lift_right' });
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/controller')).support_action === 'lift_right', { what: 'lift_right' });
   assert.equal(await page.textContent('#push-btn'), 'Push');
   // The rod is drawn where the server has it: parked under the floor, then out behind the robot
   // while it pushes, and the status names it.
@@ -68,7 +60,7 @@ test('defaults: the paper\'s push, no object; fallen robot → 409 and "Reset an
   // The live phase ends with the trial.
   await until(async () => (await page.textContent('#st-phase')) === 'fallen', { timeout_ms: 5000, what: 'phase fallen once the trial is done' });
   // The API refuses a push on the fallen robot, naming the reason; nothing is recorded.
-  const r = await fetch(`${server.url}/api/v1/push`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+  const r = await fetch(`${suite.server.url}/api/v1/push`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
     body: JSON.stringify({ heading_deg: 0, force_N: 10, duration_s: 1 }) });
   assert.equal(r.status, 409);
   const err = (await r.json()).error;
@@ -92,8 +84,8 @@ test('defaults: the paper\'s push, no object; fallen robot → 409 and "Reset an
 });
 
 test('preset "single support, from the left" resets into the pose and pushes toward the right', { timeout: 180000 }, async () => {
-  await api(server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  await api(suite.server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   const before = (await newestLive())?.id ?? 0;
   await page.selectOption('#push-preset', 'single_left');
   assert.equal(await page.inputValue('#push-pose'), 'single_support_left');
@@ -120,11 +112,11 @@ test('preset "single support, from the left" resets into the pose and pushes tow
 test('the trial table describes each trial; JSON and CSV export carry the same fields', { timeout: 240000 }, async () => {
   // Two headless trials that differ only in the strategy and the target.
   const push = { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true };
-  const a = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', push, max_time_s: 8,
+  const a = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', push, max_time_s: 8,
     controller: { support_action: 'auto', inertia_shaping: false, target_heading_deg: 45, enabled: true } });
-  const b = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', push, max_time_s: 8,
+  const b = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', push, max_time_s: 8,
     controller: { support_action: 'lift_right', inertia_shaping: true, target_heading_deg: null, enabled: true } });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900, acceptDownloads: true });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900, acceptDownloads: true });
   await until(() => page.evaluate((ids) => ids.every((id) => window.safefall.trialIds().includes(id)), [a.id, b.id]), { what: 'both trials listed' });
   const heads = await page.$$eval('#trials-table thead th', (ths) => ths.map((t) => t.textContent));
   for (const h of ['push', 'pose', 'profile', 'strategy', 'target°', 'err°', 'fall°', 'pred°', 't_fall', 'hit']) assert.ok(heads.includes(h), `column ${h} in ${heads}`);

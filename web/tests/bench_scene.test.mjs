@@ -3,24 +3,16 @@
 // Shift, undone with Undo / u, and the page says the simulation restarted; the orthographic top
 // view puts a click where it is drawn; the help overlay (? / F1) lists every shortcut; step,
 // camera-reset, view and replay keys; labelled axes, a scale bar, the robot's L / R feet.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
-const objectsOnServer = async () => (await api(server, 'GET', '/api/v1/objects')).objects;
+const objectsOnServer = async () => (await api(suite.server, 'GET', '/api/v1/objects')).objects;
 
 test('objects only in place mode or with Shift; undo; the restart is announced; the top view is orthographic and exact', { timeout: 300000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   await page.uncheck('#follow');
   await page.click('#view-buttons [data-view=top]');
   assert.equal(await page.evaluate(() => window.safefall.cameraKind), 'orthographic');
@@ -61,9 +53,9 @@ test('objects only in place mode or with Shift; undo; the restart is announced; 
 });
 
 test('help overlay lists every shortcut; step, camera, view, follow and replay keys; axes, scale, L/R', { timeout: 480000 }, async () => {
-  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 5,
+  const trial = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 5,
     push: { heading_deg: 90, force_N: 40, duration_s: 2, release_on_trigger: true } });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   // ? and F1 open the help; it names every key the page handles; Esc closes it.
   await page.locator('#scene').focus();
   await page.keyboard.press('?');
@@ -85,19 +77,19 @@ test('help overlay lists every shortcut; step, camera, view, follow and replay k
   // Step key: while paused, s advances by the step count.
   await page.locator('#scene').focus();
   await page.keyboard.press(' ');
-  await until(async () => (await api(server, 'GET', '/api/v1/state')).paused, { what: 'paused' });
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/state')).paused, { what: 'paused' });
   await page.fill('#step-count', '50');
-  const t0 = (await api(server, 'GET', '/api/v1/state')).time_s;
+  const t0 = (await api(suite.server, 'GET', '/api/v1/state')).time_s;
   await page.locator('#scene').focus();
   await page.keyboard.press('s');
   const t1 = await until(async () => {
-    const t = (await api(server, 'GET', '/api/v1/state')).time_s;
+    const t = (await api(suite.server, 'GET', '/api/v1/state')).time_s;
     return t > t0 ? t : null;
   }, { what: 'stepped' });
-  const period = (await api(server, 'GET', '/api/v1/profile')).control_period_s;
+  const period = (await api(suite.server, 'GET', '/api/v1/profile')).control_period_s;
   assert.ok(Math.abs(t1 - t0 - 50 * period) < 1e-6, `stepped ${t1 - t0} s, want ${50 * period} s`);
   await page.keyboard.press(' ');
-  await until(async () => !(await api(server, 'GET', '/api/v1/state')).paused, { what: 'resumed' });
+  await until(async () => !(await api(suite.server, 'GET', '/api/v1/state')).paused, { what: 'resumed' });
 
   // Views and camera reset: 2 top (orthographic), 3 front, 1 3D; c back to the start view.
   const start = await page.evaluate(() => window.safefall.cameraPosition());
@@ -145,7 +137,7 @@ test('help overlay lists every shortcut; step, camera, view, follow and replay k
   await until(() => page.evaluate(() => window.safefall.replay.playing), { what: 'replay playing' });
   await page.keyboard.press(' ');
   await until(async () => (await page.evaluate(() => window.safefall.replay.playing)) === false, { what: 'space pauses the replay' });
-  assert.equal((await api(server, 'GET', '/api/v1/state')).paused, false, 'space in a replay must not pause the live simulation');
+  assert.equal((await api(suite.server, 'GET', '/api/v1/state')).paused, false, 'space in a replay must not pause the live simulation');
   await page.keyboard.press('Home');
   const r0 = await page.evaluate(() => window.safefall.replay.t);
   await page.keyboard.press('ArrowRight');

@@ -4,19 +4,11 @@
 // and clipping its horizontal axis label; auto's candidates not saying which were shaped, their
 // 3D labels on top of each other; a trial where auto chose shaping itself not saying so; the
 // push Preset's label alone on its line.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
 test('a headless trial stays in the table when an older list refresh answers late', { timeout: 240000 }, async () => {
   // The page's first GET /api/v1/trials is answered with the list as it was then, but only after
@@ -24,7 +16,7 @@ test('a headless trial stays in the table when an older list refresh answers lat
   let release = null;
   let held = false;
   const released = new Promise((resolve) => { release = resolve; });
-  const { page, context, consoleErrors } = await openViewer(browser, server, {
+  const { page, context, consoleErrors } = await suite.open({
     beforeGoto: (p) => p.route((u) => new URL(u).pathname === '/api/v1/trials', async (route) => {
       if (held || route.request().method() !== 'GET') return route.continue();
       held = true;
@@ -52,11 +44,11 @@ test('a headless trial stays in the table when an older list refresh answers lat
 
 test('the CoM-track plot stays a true top view with every track and object whole, and its axis label in view, resized to 1920×1080 and 1280×720', { timeout: 300000 }, async () => {
   const vase = { name: 'vase', x_m: 0.45, y_m: 0.3, radius_m: 0.08, height_m: 0.3 };
-  await api(server, 'PUT', '/api/v1/objects', { objects: [vase] });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [vase] });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   const trials = [];
   for (const heading_deg of [0, 180, 90]) {
-    trials.push(await api(server, 'POST', '/api/v1/trials', {
+    trials.push(await api(suite.server, 'POST', '/api/v1/trials', {
       pose: 'stand', push: { heading_deg, force_N: 40, duration_s: 0.2 }, objects: [vase], max_time_s: 3,
       controller: { support_action: 'none', inertia_shaping: false, target_heading_deg: null },
     }));
@@ -68,7 +60,7 @@ test('the CoM-track plot stays a true top view with every track and object whole
   for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]]) points.push([vase.x_m + dx * vase.radius_m, vase.y_m + dy * vase.radius_m]);
   // A presenter pauses, then resizes the window (or moves it to the projector): no live point
   // redraws the plot, only the resize does.
-  await api(server, 'POST', '/api/v1/sim', { action: 'pause' });
+  await api(suite.server, 'POST', '/api/v1/sim', { action: 'pause' });
   await page.waitForTimeout(1000);
   for (const [width, height] of [[1920, 1080], [1280, 720]]) {
     await page.setViewportSize({ width, height });
@@ -104,13 +96,13 @@ test('the CoM-track plot stays a true top view with every track and object whole
   }
   assert.deepEqual(consoleErrors, []);
   await context.close();
-  await api(server, 'POST', '/api/v1/sim', { action: 'resume' });
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'POST', '/api/v1/sim', { action: 'resume' });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
 });
 
 test('every sidebar select sits on the line of its label (Preset was alone on its line)', { timeout: 120000 }, async () => {
   for (const [width, height] of [[1440, 900], [1280, 720], [1024, 700]]) {
-    const { page, context, consoleErrors } = await openViewer(browser, server, { width, height });
+    const { page, context, consoleErrors } = await suite.open({ width, height });
     const rows = await page.evaluate(() => [...document.querySelectorAll('#sidebar label[for]')]
       .map((l) => [l, document.getElementById(l.htmlFor)])
       .filter(([l, c]) => c && c.tagName === 'SELECT' && l.offsetParent && c.offsetParent)
@@ -130,15 +122,15 @@ test('every sidebar select sits on the line of its label (Preset was alone on it
 
 test('auto among objects: each candidate named (shaped or not) and numbered, labels apart in 3D and top views, shaping chosen by auto shown', { timeout: 300000 }, async () => {
   const objects = [{ name: 'box0', x_m: 0.35, y_m: 0, radius_m: 0.08, height_m: 0.3 }, { name: 'box1', x_m: 0.25, y_m: -0.25, radius_m: 0.08, height_m: 0.3 }];
-  await api(server, 'PUT', '/api/v1/objects', { objects });
-  await api(server, 'PUT', '/api/v1/controller', { support_action: 'auto', inertia_shaping: false, target_heading_deg: null, enabled: true });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects });
+  await api(suite.server, 'PUT', '/api/v1/controller', { support_action: 'auto', inertia_shaping: false, target_heading_deg: null, enabled: true });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   await until(() => page.evaluate(() => document.querySelectorAll('#object-list li').length === 2), { what: 'the objects in the page' });
-  const before = (await api(server, 'GET', '/api/v1/trials')).trials.length;
+  const before = (await api(suite.server, 'GET', '/api/v1/trials')).trials.length;
   await page.click('#push-btn');  // the paper's push from behind
   const trial = await until(async () => {
-    const l = (await api(server, 'GET', '/api/v1/trials')).trials;
-    return l.length > before && l[0].source === 'live' ? api(server, 'GET', `/api/v1/trials/${l[0].id}`) : null;
+    const l = (await api(suite.server, 'GET', '/api/v1/trials')).trials;
+    return l.length > before && l[0].source === 'live' ? api(suite.server, 'GET', `/api/v1/trials/${l[0].id}`) : null;
   }, { timeout_ms: 90000, what: 'the live auto fall' });
   assert.ok(trial.plan_candidates.length >= 6, `auto weighed ${trial.plan_candidates.length} candidates`);
   await until(() => page.evaluate((n) => document.querySelectorAll('#candidates-table tbody tr').length === n, trial.plan_candidates.length),
@@ -176,12 +168,12 @@ test('auto among objects: each candidate named (shaped or not) and numbered, lab
   }
   assert.deepEqual(consoleErrors, []);
   await context.close();
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
 });
 
 test('place mode: the banner\'s keys are readable; an object placed on the centre line reads y 0.00, not -0.00', { timeout: 180000 }, async () => {
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1440, height: 900 });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
+  const { page, context, consoleErrors } = await suite.open({ width: 1440, height: 900 });
   await page.keyboard.press('2');  // the exact top view
   await page.setChecked('#place-objects', true);
   await until(() => page.isVisible('#place-banner'), { what: 'the place banner' });
@@ -209,16 +201,16 @@ test('place mode: the banner\'s keys are readable; an object placed on the centr
   await screenshot(page, 'demo_walk_place_mode');
   assert.deepEqual(consoleErrors, []);
   await context.close();
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
 });
 
 test('the Last fall box shows a live fall as soon as its result is read, not after the list reload', { timeout: 240000 }, async () => {
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
-  await api(server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true });
   let holding = false;
   let release = null;
   const released = new Promise((resolve) => { release = resolve; });
-  const { page, context, consoleErrors } = await openViewer(browser, server, {
+  const { page, context, consoleErrors } = await suite.open({
     beforeGoto: (p) => p.route((u) => new URL(u).pathname === '/api/v1/trials', async (route) => {
       if (!holding || route.request().method() !== 'GET') return route.continue();
       await released;  // the list reload is slow (here: held until the test has looked)
@@ -227,10 +219,10 @@ test('the Last fall box shows a live fall as soon as its result is read, not aft
   });
   await page.waitForTimeout(1500);  // the page's own first list load is through
   holding = true;
-  const before = (await api(server, 'GET', '/api/v1/trials')).trials.length;
+  const before = (await api(suite.server, 'GET', '/api/v1/trials')).trials.length;
   await page.click('#push-btn');
   const trial = await until(async () => {
-    const l = (await api(server, 'GET', '/api/v1/trials')).trials;
+    const l = (await api(suite.server, 'GET', '/api/v1/trials')).trials;
     return l.length > before ? l[0] : null;
   }, { timeout_ms: 90000, what: 'the live fall' });
   await until(() => page.evaluate((id) => window.safefall.lastFall?.id === id, trial.id),

@@ -9,6 +9,7 @@ import fs from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, afterEach, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -101,6 +102,39 @@ export async function api(server, method, route, body) {
 
 export function launchBrowser() {
   return chromium.launch({ executablePath: chromiumPath, args: kChromiumArgs });
+}
+
+// One browser test file's set-up, registered with node:test: before() starts the server and
+// Chromium, after() closes both; every page (browser context) still open when a test ends is
+// closed after it, whether it passed or failed, so a failing test leaves no page rendering (and
+// no page of its own) in the tests after it.
+// server: startServer()'s options, a function returning them (awaited in before(), e.g. to
+// start a bridge first), or null for a test that starts suite.server itself. prepare(suite): runs
+// after both have started, in the same before() (a second top-level before() would not wait for
+// this one). finish(): runs last in after(), once the server has stopped (e.g. stop the bridge).
+// Returns {server, browser, open(viewerOptions)}: open() is openViewer() on the suite's server.
+export function viewerSuite({ server = {}, prepare = null, finish = null } = {}) {
+  const suite = {
+    server: null,
+    browser: null,
+    open: (options) => openViewer(suite.browser, suite.server, options),
+  };
+  const closePages = async () => {
+    for (const context of suite.browser?.contexts() ?? []) await context.close().catch(() => {});
+  };
+  before(async () => {
+    if (server !== null) suite.server = await startServer(typeof server === 'function' ? await server() : server);
+    suite.browser = await launchBrowser();
+    if (prepare) await prepare(suite);
+  });
+  afterEach(closePages);
+  after(async () => {
+    await closePages();
+    await suite.browser?.close();
+    await suite.server?.stop();
+    if (finish) await finish();
+  });
+  return suite;
 }
 
 // Opens the viewer and waits until the scene is built from /model and the stream is on.

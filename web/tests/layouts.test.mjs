@@ -2,28 +2,20 @@
 // widget do not cover the 3D view (folded, and they fold by the page's own control), the trial
 // list sits in one scroll area; on a phone (414×896) the Push control is on the 3D view and
 // pushes, nothing scrolls sideways, overlays fold.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
 const area = (b) => (b ? b.width * b.height : 0);
 
 test('1024×700: overlays cover little of the 3D view and fold; one scroll area for the trials; backend badge', { timeout: 120000 }, async () => {
-  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6,
+  const trial = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6,
     push: { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true },
     controller: { support_action: 'auto', inertia_shaping: true, target_heading_deg: 45, enabled: true } });
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 1024, height: 700 });
-  assert.equal(await page.textContent('#backend-badge'), `backend: ${(await api(server, 'GET', '/api/v1/health')).backend}`);
+  const { page, context, consoleErrors } = await suite.open({ width: 1024, height: 700 });
+  assert.equal(await page.textContent('#backend-badge'), `backend: ${(await api(suite.server, 'GET', '/api/v1/health')).backend}`);
   const view = await page.locator('#viewport').boundingBox();
   assert.ok(view.height >= 330, `3D view only ${view.height} px high`);
   const covered = area(await page.locator('#legend-box').boundingBox()) + area(await page.locator('#fsr-box').boundingBox());
@@ -60,12 +52,12 @@ test('1024×700: overlays cover little of the 3D view and fold; one scroll area 
 });
 
 test('1280×800 and 1366×768 (between the breakpoints): every column of a trial row in view', { timeout: 180000 }, async () => {
-  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6,
+  const trial = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6,
     push: { heading_deg: 0, force_N: 10.2, duration_s: 5, release_on_trigger: true },
     objects: [{ name: 'vase', x_m: 0.35, y_m: 0.0, radius_m: 0.06, height_m: 0.3 }],
     controller: { support_action: 'auto', inertia_shaping: true, target_heading_deg: 45, enabled: true } });
   for (const [width, height] of [[1280, 800], [1366, 768]]) {
-    const { page, context, consoleErrors } = await openViewer(browser, server, { width, height });
+    const { page, context, consoleErrors } = await suite.open({ width, height });
     await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'trial listed' });
     const wrap = await page.locator('#trials-panel .table-wrap').boundingBox();
     for (const col of ['push', 'strategy', 't_fall', 'hit']) {
@@ -79,7 +71,7 @@ test('1280×800 and 1366×768 (between the breakpoints): every column of a trial
 });
 
 test('414×896 phone: Push on the 3D view pushes, no sideways scrolling, overlays folded', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 414, height: 896 });
+  const { page, context, consoleErrors } = await suite.open({ width: 414, height: 896 });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 1, `page scrolls sideways by ${overflow} px`);
   const view = await page.locator('#viewport').boundingBox();
@@ -91,7 +83,7 @@ test('414×896 phone: Push on the 3D view pushes, no sideways scrolling, overlay
   assert.equal(await page.getAttribute('#fsr-box', 'open'), null, 'foot pressure folded on a phone');
   await page.tap('#fab-push').catch(() => page.click('#fab-push'));
   await until(async () => {
-    const s = await api(server, 'GET', '/api/v1/state');
+    const s = await api(suite.server, 'GET', '/api/v1/state');
     return s.push?.active || s.controller.phase !== 'balancing';
   }, { timeout_ms: 5000, period_ms: 50, what: 'the phone push acting' });
   await page.waitForTimeout(500);

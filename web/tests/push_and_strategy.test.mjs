@@ -1,19 +1,11 @@
 // Controls reach the server through the WebSocket: the Push button makes the robot fall and the
 // status shows the measured fall heading; a strategy change reaches the controller config;
 // dragging the robot pushes it; keyboard space pauses.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
 const headingGap = (a, b) => Math.abs((((a - b) % 360) + 540) % 360 - 180);
 
@@ -26,9 +18,9 @@ async function setPush(page, { heading_deg, force_N, duration_s, release }) {
 }
 
 test('strategy panel changes reach GET /api/v1/controller', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
+  const { page, context, consoleErrors } = await suite.open();
   await page.selectOption('#support-action', 'lift_right');
-  await until(async () => (await api(server, 'GET', '/api/v1/controller')).support_action === 'lift_right',
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/controller')).support_action === 'lift_right',
     { what: 'support_action lift_right on the server' });
   await page.setChecked('#inertia-shaping', true);
   await page.setChecked('#target-none', false);
@@ -36,7 +28,7 @@ test('strategy panel changes reach GET /api/v1/controller', { timeout: 120000 },
   await page.press('#target-heading', 'Enter');
   await page.locator('#target-heading').dispatchEvent('change');
   const cfg = await until(async () => {
-    const c = await api(server, 'GET', '/api/v1/controller');
+    const c = await api(suite.server, 'GET', '/api/v1/controller');
     return c.inertia_shaping === true && c.target_heading_deg === 45 ? c : null;
   }, { what: 'inertia shaping on, target 45° on the server' });
   assert.equal(cfg.support_action, 'lift_right');
@@ -46,7 +38,7 @@ test('strategy panel changes reach GET /api/v1/controller', { timeout: 120000 },
   await page.locator('#target-dial svg').scrollIntoViewIfNeeded();
   const dial = await page.locator('#target-dial svg').boundingBox();
   await page.mouse.click(dial.x + dial.width - 6, dial.y + dial.height / 2);
-  await until(async () => (await api(server, 'GET', '/api/v1/controller')).target_heading_deg === 90,
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/controller')).target_heading_deg === 90,
     { what: 'target 90° from the dial' });
   await until(async () => /lift_right.*inertia shaping on.*target 90°/.test(await page.textContent('#controller-config')),
     { what: 'the panel shows the config in force' });
@@ -54,7 +46,7 @@ test('strategy panel changes reach GET /api/v1/controller', { timeout: 120000 },
   await page.selectOption('#support-action', 'none');
   await page.setChecked('#inertia-shaping', false);
   await until(async () => {
-    const c = await api(server, 'GET', '/api/v1/controller');
+    const c = await api(suite.server, 'GET', '/api/v1/controller');
     return c.support_action === 'none' && c.inertia_shaping === false;
   }, { what: 'support action none' });
   assert.deepEqual(consoleErrors, []);
@@ -63,12 +55,12 @@ test('strategy panel changes reach GET /api/v1/controller', { timeout: 120000 },
 
 test('Push button makes the robot fall and the status shows the fall heading', { timeout: 180000 }, async () => {
   // No support action, no inertia shaping: the robot falls where the push sends it.
-  await api(server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, enabled: true });
-  const { page, context, consoleErrors } = await openViewer(browser, server);
+  await api(suite.server, 'PUT', '/api/v1/controller', { support_action: 'none', inertia_shaping: false, enabled: true });
+  const { page, context, consoleErrors } = await suite.open();
   await page.click('[data-pose=stand]');
-  await until(async () => (await api(server, 'GET', '/api/v1/state')).controller?.phase === 'balancing',
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/state')).controller?.phase === 'balancing',
     { what: 'balancing after reset' });
-  const trialsBefore = await api(server, 'GET', '/api/v1/trials');
+  const trialsBefore = await api(suite.server, 'GET', '/api/v1/trials');
   const nBefore = (Array.isArray(trialsBefore) ? trialsBefore : trialsBefore.trials).length;
   // A steady push from behind until the fall controller triggers (the paper's linear actuator).
   await setPush(page, { heading_deg: 0, force_N: 40, duration_s: 2.0, release: true });
@@ -89,7 +81,7 @@ test('Push button makes the robot fall and the status shows the fall heading', {
   assert.match(text, /Time to fall: /);
   assert.match(text, /Objects hit: /);
   assert.match(await page.textContent('#st-phase'), /fallen|acting|falling/);
-  const list = await api(server, 'GET', '/api/v1/trials');
+  const list = await api(suite.server, 'GET', '/api/v1/trials');
   const trials = Array.isArray(list) ? list : list.trials;
   assert.ok(trials.length > nBefore, 'no new trial on the server');
   const newest = trials[0];
@@ -106,9 +98,9 @@ test('Push button makes the robot fall and the status shows the fall heading', {
 });
 
 test('drag on the robot pushes it in the drag direction; space pauses', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
+  const { page, context, consoleErrors } = await suite.open();
   await page.click('[data-pose=stand]');
-  await until(async () => (await api(server, 'GET', '/api/v1/state')).controller?.phase === 'balancing',
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/state')).controller?.phase === 'balancing',
     { what: 'balancing after reset' });
   await page.click('#view-buttons [data-view=top]');
   await page.waitForTimeout(500);
@@ -125,7 +117,7 @@ test('drag on the robot pushes it in the drag direction; space pauses', { timeou
   assert.ok(headingGap(heading, 90) < 20, `drag to the right gave heading ${heading}°`);
   // The push reached the server (the live state shows it, or it already ended and was recorded).
   const pushed = await until(async () => {
-    const p = (await api(server, 'GET', '/api/v1/state')).push;
+    const p = (await api(suite.server, 'GET', '/api/v1/state')).push;
     return p && p.active ? p : null;
   }, { timeout_ms: 5000, period_ms: 50, what: 'push from the drag acting on the server' });
   assert.ok(Math.abs(pushed.heading_deg - heading) < 1e-6, `server push heading ${pushed.heading_deg} vs ${heading}`);
@@ -137,10 +129,10 @@ test('drag on the robot pushes it in the drag direction; space pauses', { timeou
   // Keyboard: space pauses, space again resumes.
   await page.locator('#scene').focus();
   await page.keyboard.press(' ');
-  await until(async () => (await api(server, 'GET', '/api/v1/state')).paused === true, { what: 'paused by space' });
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/state')).paused === true, { what: 'paused by space' });
   await until(async () => (await page.textContent('#pause-btn')) === 'Resume', { what: 'Resume button while paused' });
   await page.keyboard.press(' ');
-  await until(async () => (await api(server, 'GET', '/api/v1/state')).paused === false, { what: 'resumed by space' });
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/state')).paused === false, { what: 'resumed by space' });
   // r resets (the last pose), p pushes with the panel's values.
   await page.keyboard.press('r');
   await until(async () => (await page.textContent('#event-log')).includes('reset'), { what: 'reset event after r' });
@@ -148,7 +140,7 @@ test('drag on the robot pushes it in the drag direction; space pauses', { timeou
   await page.locator('#scene').focus();
   await page.keyboard.press('p');
   const byKey = await until(async () => {
-    const p = (await api(server, 'GET', '/api/v1/state')).push;
+    const p = (await api(suite.server, 'GET', '/api/v1/state')).push;
     return p && p.active ? p : null;
   }, { timeout_ms: 5000, period_ms: 50, what: 'push from the p key' });
   assert.equal(byKey.heading_deg, -90);

@@ -1,25 +1,21 @@
 // A dropped connection to the same server reconnects without rebuilding anything (the trial list
 // stays); after a server restart the page shows a banner, reconnects by itself, rebuilds the scene
 // (freeing the old one's GPU buffers) and streams again.
-import { test, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, until, freePort, api } from './harness.mjs';
+import { viewerSuite, startServer, screenshot, until, freePort, api } from './harness.mjs';
 
-let server, browser;
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+// No server at the start: the test starts it on a port it keeps across the restart.
+const suite = viewerSuite({ server: null });
 
 // Chromium itself logs each refused WebSocket/HTTP connection while the server is down.
 const expectedWhileDown = /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED|Failed to load resource/;
 
 test('page reconnects after a server restart', { timeout: 180000 }, async () => {
   const port = await freePort();
-  server = await startServer({ port });
-  browser = await launchBrowser();
-  const { page, context, consoleErrors } = await openViewer(browser, server);
-  const trial = await api(server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 2,
+  suite.server = await startServer({ port });
+  const { page, context, consoleErrors } = await suite.open();
+  const trial = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 2,
     push: { heading_deg: 0, force_N: 40, duration_s: 0.2 } });
   await page.click('#trials-refresh');
   await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), { what: 'trial listed' });
@@ -36,13 +32,13 @@ test('page reconnects after a server restart', { timeout: 180000 }, async () => 
   assert.equal(await page.evaluate(() => window.safefall.modelLoads), loads0, 'a reconnect rebuilt the scene');
   assert.ok(await page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id), 'a reconnect forgot the trial list');
 
-  await server.stop();
+  await suite.server.stop();
   await until(() => page.isVisible('#banner'), { what: 'disconnect banner' });
   assert.match(await page.textContent('#banner'), /reconnecting/);
   assert.equal(await page.textContent('#conn-pill'), 'disconnected');
   await screenshot(page, 'reconnect_banner');
 
-  server = await startServer({ port });
+  suite.server = await startServer({ port });
   await until(() => page.evaluate(() => window.safefall.connected), { timeout_ms: 30000, what: 'reconnected' });
   await until(async () => !(await page.isVisible('#banner')), { what: 'banner hidden' });
   // A new server process (new server_id): the page rebuilt the scene from its /model and freed

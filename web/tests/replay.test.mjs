@@ -1,33 +1,27 @@
 // A trial picked from the list replays in 3D: the scrubber moves the CoM track marker and poses
 // the robot from the trial's body frames (interpolated between them); play / pause / speed; JSON
 // and CSV downloads hold the trial; Back to live returns to the stream.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
-let server, browser, trial;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
+let trial;
+const suite = viewerSuite({ prepare: async (s) => {
   // A headless trial through the API (does not disturb the live simulation).
-  trial = await api(server, 'POST', '/api/v1/trials', {
+  trial = await api(s.server, 'POST', '/api/v1/trials', {
     pose: 'stand',
     push: { heading_deg: 90, force_N: 40, duration_s: 2.0, release_on_trigger: true },
     controller: { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true },
     max_time_s: 5,
   });
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+} });
 
 const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 
 test('replay scrubber moves the track marker and the robot, play/pause/speed, downloads, back to live', { timeout: 180000 }, async () => {
   assert.ok(Array.isArray(trial.com_track) && trial.com_track.length > 2, 'trial has a com_track');
-  const { page, context, consoleErrors } = await openViewer(browser, server, { acceptDownloads: true });
+  const { page, context, consoleErrors } = await suite.open({ acceptDownloads: true });
   await until(() => page.evaluate((id) => window.safefall.trialIds().includes(id), trial.id),
     { what: `trial ${trial.id} in the page's list` });
   await page.click(`#trials-table tr[data-id="${trial.id}"]`);
@@ -122,7 +116,7 @@ test('replay scrubber moves the track marker and the robot, play/pause/speed, do
   await page.click('#trial-btn');
   const added = await until(() => page.evaluate((b) => window.safefall.trialIds().find((id) => !b.includes(id)), before),
     { timeout_ms: 90000, what: 'the headless trial in the list' });
-  const t2 = await api(server, 'GET', `/api/v1/trials/${added}`);
+  const t2 = await api(suite.server, 'GET', `/api/v1/trials/${added}`);
   assert.equal(t2.source, 'api');
   assert.equal(t2.request?.push?.heading_deg ?? -90, -90);
 

@@ -2,13 +2,13 @@
 // processes, loopback). The badge names the backend, the Robot panel shows the link and the
 // disarmed controller, sim-only controls are disabled with the reason as their tooltip, and the
 // E-STOP key (space) reaches the bridge.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { startServer, launchBrowser, openViewer, api, until, repoRoot, serverBin } from './harness.mjs';
+import { viewerSuite, api, until, repoRoot, serverBin } from './harness.mjs';
 
 // Starts a process and resolves with the first match of `ready` (one group) in its output.
 function startProcess(cmd, args, ready, timeout_ms = 60000) {
@@ -30,26 +30,23 @@ function startProcess(cmd, args, ready, timeout_ms = 60000) {
   });
 }
 
-let dir, fake, bridge, server, browser;
-before(async () => {
+let dir, fake, bridge;
+// The server starts on the bridge, which runs on the fake NAO: both started first.
+const suite = viewerSuite({ server: async () => {
   dir = fs.mkdtempSync(path.join(os.tmpdir(), 'safefall-viewer-nao-'));
   const sock = path.join(dir, 'robot.sock');
   fake = await startProcess(serverBin, ['fake-nao', '--socket', sock, '--lockstep'], /control 127\.0\.0\.1:(\d+)/);
   bridge = await startProcess('python3', [path.join(repoRoot, 'bridge', 'safefall_bridge.py'), '--robot', 'v6', '--lola', sock,
     '--listen', '127.0.0.1:0'], /listening on 127\.0\.0\.1:(\d+)/);
-  server = await startServer({ extraArgs: ['--robot', `127.0.0.1:${bridge.match}`] });
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
+  return { extraArgs: ['--robot', `127.0.0.1:${bridge.match}`] };
+}, finish: async () => {
   await bridge?.stop();
   await fake?.stop();
   if (dir) fs.rmSync(dir, { recursive: true, force: true });
-});
+} });
 
 test('robot backend: badge, Robot panel, disabled sim-only controls, E-STOP on space', { timeout: 180000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
+  const { page, context, consoleErrors } = await suite.open();
   assert.equal(await page.textContent('#backend-badge'), 'backend: nao');
   // The header speaks of the robot: its clock (no pause or speed) and space as the E-STOP.
   assert.equal(await page.textContent('#space-key-action'), 'E-STOP');
@@ -65,10 +62,10 @@ test('robot backend: badge, Robot panel, disabled sim-only controls, E-STOP on s
   }
   assert.match(await page.getAttribute('#pause-btn', 'title'), /can_pause/);
   assert.match(await page.getAttribute('#push-btn', 'title'), /by hand/);
-  await until(async () => (await api(server, 'GET', '/api/v1/robot')).robot.safety === 'active', { what: 'bridge active' });
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/robot')).robot.safety === 'active', { what: 'bridge active' });
   await page.click('#scene');
   await page.keyboard.press(' ');
-  await until(async () => (await api(server, 'GET', '/api/v1/robot')).robot.safety === 'estop',
+  await until(async () => (await api(suite.server, 'GET', '/api/v1/robot')).robot.safety === 'estop',
     { timeout_ms: 10000, what: 'the bridge in estop after space' });
   await until(() => page.evaluate(() => [...document.querySelectorAll('#robot-warnings li')].some((li) => li.dataset.kind === 'estop')),
     { what: 'the e-stop warning' });

@@ -1,24 +1,15 @@
 // A headless trial that hits an object says what it hit and where (the object_hit events of the
 // result: "vase at (x, y) m, t = … s"), in its toast and in the replay title; Back to live resets
 // the replay scrubber; toasts sit above the scale bar, not on it.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, api, until } from './harness.mjs';
 
 const kVase = { name: 'vase', x_m: 0.35, y_m: 0.0, radius_m: 0.06, height_m: 0.3 };
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-  await api(server, 'PUT', '/api/v1/objects', { objects: [kVase] });
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite({ prepare: (s) => api(s.server, 'PUT', '/api/v1/objects', { objects: [kVase] }) });
 
 test('a headless trial onto the vase names what it hit and where; Back to live resets the scrubber', { timeout: 240000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
+  const { page, context, consoleErrors } = await suite.open();
   await until(() => page.evaluate(() =>
     document.querySelectorAll('#object-list li').length === 1), { what: 'the vase in the page' });
   // The page's defaults: the paper's push (linear actuator from behind), support action none.

@@ -1,22 +1,14 @@
 // The page loads from the real server with no console errors, builds the robot from
 // GET /api/v1/model and draws the canvas; it stays usable in a narrow window.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openViewer, screenshot, canvasStats, api, until } from './harness.mjs';
+import { viewerSuite, screenshot, canvasStats, api, until } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const suite = viewerSuite();
 
 test('page loads without console errors and draws the robot', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
-  const model = await api(server, 'GET', '/api/v1/model');
+  const { page, context, consoleErrors } = await suite.open();
+  const model = await api(suite.server, 'GET', '/api/v1/model');
   const drawable = model.geoms.filter((g) => g.type !== 'plane' && (g.rgba?.[3] ?? 1) > 0 &&
     !['world', ''].includes(g.body ?? '') && model.bodies.some((b) => b.name === g.body && b.parent));
   // Every robot geom of the model became a mesh.
@@ -40,7 +32,7 @@ test('page loads without console errors and draws the robot', { timeout: 120000 
 });
 
 test('narrow window: no horizontal scrolling, controls reachable', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server, { width: 420, height: 860 });
+  const { page, context, consoleErrors } = await suite.open({ width: 420, height: 860 });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 1, `page scrolls horizontally by ${overflow} px`);
   await page.locator('#push-btn').scrollIntoViewIfNeeded();
@@ -55,8 +47,8 @@ test('narrow window: no horizontal scrolling, controls reachable', { timeout: 12
 });
 
 test('in place mode a click on the floor places an object, dragging moves it (objects op)', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  const { page, context, consoleErrors } = await suite.open();
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
   await until(() => page.evaluate(() => document.getElementById('object-list').textContent.includes('No objects')),
     { what: 'empty object list in the page' });
   await page.click('#view-buttons [data-view=top]');
@@ -68,7 +60,7 @@ test('in place mode a click on the floor places an object, dragging moves it (ob
   const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
   await page.mouse.click(cx, cy - 110);
   const placed = await until(async () => {
-    const o = (await api(server, 'GET', '/api/v1/objects')).objects;
+    const o = (await api(suite.server, 'GET', '/api/v1/objects')).objects;
     return o.length === 1 ? o[0] : null;
   }, { what: 'one object on the server' });
   assert.ok(placed.x_m > 0.05 && Math.abs(placed.y_m) < 0.1, `object at ${placed.x_m}, ${placed.y_m}`);
@@ -79,29 +71,29 @@ test('in place mode a click on the floor places an object, dragging moves it (ob
   await page.mouse.move(from.x + 60, from.y, { steps: 5 });
   await page.mouse.up();
   const moved = await until(async () => {
-    const o = (await api(server, 'GET', '/api/v1/objects')).objects;
+    const o = (await api(suite.server, 'GET', '/api/v1/objects')).objects;
     return o.length === 1 && o[0].y_m < placed.y_m - 0.03 ? o[0] : null;
   }, { what: 'object moved to the right' });
   assert.ok(Math.abs(moved.x_m - placed.x_m) < 0.05, `x changed from ${placed.x_m} to ${moved.x_m}`);
   await screenshot(page, 'objects_top_view');
-  await api(server, 'PUT', '/api/v1/objects', { objects: [] });
+  await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
 
 test('the robot profile chooses the sole drawn: the box (ideal) or the curved sole (nao_hardware), whoever changes it', { timeout: 120000 }, async () => {
-  const { page, context, consoleErrors } = await openViewer(browser, server);
+  const { page, context, consoleErrors } = await suite.open();
   const soles = () => page.evaluate(() => ({ box: window.safefall.hasMesh('l_sole'), curved: window.safefall.hasMesh('l_sole_curved_fl') }));
   assert.deepEqual(await soles(), { box: true, curved: false });
   await page.selectOption('#profile', 'nao_hardware');
   await until(async () => { const s = await soles(); return !s.box && s.curved; }, { what: 'the curved sole drawn' });
-  assert.equal((await api(server, 'GET', '/api/v1/profile')).foot_shape, 'curved');
+  assert.equal((await api(suite.server, 'GET', '/api/v1/profile')).foot_shape, 'curved');
   await page.selectOption('#profile', 'ideal');
   await until(async () => { const s = await soles(); return s.box && !s.curved; }, { what: 'the box sole drawn again' });
   // Another client (a script) changes the profile: the page follows too.
-  await api(server, 'PUT', '/api/v1/profile', { profile: 'nao_hardware' });
+  await api(suite.server, 'PUT', '/api/v1/profile', { profile: 'nao_hardware' });
   await until(async () => { const s = await soles(); return !s.box && s.curved; }, { what: 'the curved sole after PUT /profile' });
-  await api(server, 'PUT', '/api/v1/profile', { profile: 'ideal' });
+  await api(suite.server, 'PUT', '/api/v1/profile', { profile: 'ideal' });
   await until(async () => { const s = await soles(); return s.box && !s.curved; }, { what: 'the box sole after PUT /profile' });
   assert.deepEqual(consoleErrors, []);
   await context.close();
