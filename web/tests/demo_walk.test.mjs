@@ -100,8 +100,8 @@ test('the CoM-track plot stays a true top view with every track and object whole
   await api(suite.server, 'PUT', '/api/v1/objects', { objects: [] });
 });
 
-test('every sidebar select sits on the line of its label (Preset was alone on its line)', { timeout: 120000 }, async () => {
-  for (const [width, height] of [[1440, 900], [1280, 720], [1024, 700]]) {
+test('every sidebar select sits on the line of its label (Preset was alone on its line); on a desktop every sidebar row is one line (the objects\' Height field, Reset pose\'s last button and the push heading\'s back 180° wrapped)', { timeout: 180000 }, async () => {
+  for (const [width, height] of [[1440, 900], [1280, 720], [1920, 1080], [1024, 700]]) {
     const { page, context, consoleErrors } = await suite.open({ width, height });
     const rows = await page.evaluate(() => [...document.querySelectorAll('#sidebar label[for]')]
       .map((l) => [l, document.getElementById(l.htmlFor)])
@@ -114,6 +114,20 @@ test('every sidebar select sits on the line of its label (Preset was alone on it
     for (const r of rows) {
       assert.ok(Math.abs(r.label - r.select) < 6, `${width}×${height}: #${r.id} is not on its label's line (label at y ${r.label}, select at y ${r.select})`);
       assert.ok(r.right <= r.panel, `${width}×${height}: #${r.id} runs past its panel (${r.right} > ${r.panel})`);
+    }
+    // Above 1100 px the sidebar is 340 px wide: each row's items (a label and its field or
+    // buttons) on one line, inside the panel (the 300 px sidebar at 1024 px may wrap them).
+    if (width > 1100) {
+      const wrapped = await page.evaluate(() => [...document.querySelectorAll('#sidebar .row')]
+        .filter((row) => row.offsetParent)
+        .map((row) => {
+          const kids = [...row.children].filter((k) => k.offsetParent).map((k) => k.getBoundingClientRect());
+          const panel = row.closest('.panel').getBoundingClientRect();
+          return { text: row.textContent.trim().replace(/\s+/g, ' '), tops: kids.map((k) => Math.round(k.top)),
+            bottoms: kids.map((k) => Math.round(k.bottom)), right: Math.max(...kids.map((k) => k.right)), panel: panel.right };
+        })
+        .filter((r) => Math.min(...r.bottoms) <= Math.max(...r.tops) || r.right > r.panel));
+      assert.deepEqual(wrapped, [], `${width}×${height}: sidebar rows on more than one line or past the panel`);
     }
     assert.deepEqual(consoleErrors, []);
     await context.close();
