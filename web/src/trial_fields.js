@@ -70,12 +70,13 @@ export function hitText(r) {
   return events.map((e) => (Number.isFinite(e.t) ? `${e.detail}, t = ${e.t.toFixed(2)} s` : e.detail)).join('; ');
 }
 
-// Short push description: "force 10.2 N × 5 s → 0°, release" / "actuator 0.1 m/s, 0.1 m → 90°".
+// Short push description: "10.2 N × 5 s → 0°, release" / "rod 0.10 m/s, 0.20 m → 90°" (the
+// actuator's rod: its speed and stroke; the status panel names it the same).
 export function pushText(rec) {
   if (rec.push_kind === null) return '—';
   const h = `→ ${fmt(rec.push_heading_deg, 0)}°`;
   const what = rec.push_kind === 'actuator'
-    ? `actuator ${fmt(rec.push_speed_mps, 2, 'm/s')}, ${fmt(rec.push_stroke_m, 2, 'm')}`
+    ? `rod ${fmt(rec.push_speed_mps, 2, 'm/s')}, ${fmt(rec.push_stroke_m, 2, 'm')}`
     : `${fmt(rec.push_force_N, 1, 'N')} × ${Number.isFinite(rec.push_duration_s) ? `${+rec.push_duration_s.toFixed(2)} s` : '—'}`;
   return `${what} ${h}${rec.push_release_on_trigger ? ', release' : ''}`;
 }
@@ -96,6 +97,24 @@ export const kTableColumns = [
   { key: 't_fall', head: 't_fall', title: 'Time to fall, seconds: measured / predicted', text: (r) => `${fmt(r.time_to_fall_s, 2)}${r.predicted_time_to_fall_s !== null ? ` / ${fmt(r.predicted_time_to_fall_s, 2)}` : ''}` },
   { key: 'hit', head: 'hit', title: 'Objects hit (of the objects in the scene)', text: (r) => r.objects_hit || (r.objects ? 'none' : '—') },
 ];
+
+// A table cell's text as the parts a line must not break inside: a number and its unit
+// ("0.10 m/s,"), an arrow, ×, / or + with what follows ("→ 0°,", "× 5 s", "/ 0.71",
+// "→ lift_left", "+ shaping"), a word with the number after it ("rod 0.10 m/s,"). parts.join(' ')
+// is the text again.
+export function cellParts(text) {
+  const parts = [];
+  let glue = false;  // the next word belongs to the current part
+  for (const word of String(text).split(' ')) {
+    const last = parts[parts.length - 1];
+    const unit = /^(m\/s|m|s|N|°)[,;]?$/.test(word) && /\d$/.test(last ?? '');
+    const afterWord = /^[-−]?\d/.test(word) && /^[A-Za-z_]+$/.test(last ?? '');
+    if (parts.length && (glue || unit || afterWord)) parts[parts.length - 1] += ` ${word}`;
+    else parts.push(word);
+    glue = ['→', '×', '/', '+'].includes(word);
+  }
+  return parts;
+}
 
 function csvCell(v) {
   if (v === null || v === undefined) return '';

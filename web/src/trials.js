@@ -12,7 +12,7 @@
 import { httpJson } from './connection.js';
 import { fmt, fmtHeading } from './frames.js';
 import { trialStyle, styleSwatchSvg } from './plots.js';
-import { trialRecord, kTableColumns, kRecordFields, recordsToCsv, strategyText, csvCell, hitText } from './trial_fields.js';
+import { trialRecord, kTableColumns, kRecordFields, recordsToCsv, strategyText, csvCell, hitText, cellParts } from './trial_fields.js';
 
 export const TrialsConfig = {
   maxListed: 50,
@@ -255,7 +255,14 @@ export class Trials {
         const td = document.createElement('td');
         td.dataset.col = c.key;
         const text = c.text(rec);
-        td.textContent = text;
+        // A long cell wraps between its parts only, never between a number and its unit.
+        cellParts(text).forEach((part, i) => {
+          if (i) td.append(' ');
+          const span = document.createElement('span');
+          span.className = 'nb';
+          span.textContent = part;
+          td.append(span);
+        });
         td.title = text;
         if (c.key === 'id') td.insertAdjacentHTML('afterbegin', styleSwatchSvg(trialStyle(t)));
         tr.appendChild(td);

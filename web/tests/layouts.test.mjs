@@ -70,6 +70,62 @@ test('1280×800 and 1366×768 (between the breakpoints): every column of a trial
   }
 });
 
+test('the trials table at 1280×720 and 1440×900: every column in view, no number parted from its unit, rows of at most 3 lines (they were 4–5 at 1280 px)', { timeout: 240000 }, async () => {
+  const vase = { name: 'vase', x_m: 0.35, y_m: 0.0, radius_m: 0.06, height_m: 0.3 };
+  const ids = [];
+  for (const [push, controller] of [
+    [{ kind: 'actuator', heading_deg: 0, speed_mps: 0.1, stroke_m: 0.2, duration_s: 3, release_on_trigger: true },
+      { support_action: 'auto', inertia_shaping: true, target_heading_deg: 45, enabled: true }],
+    [{ heading_deg: -90, force_N: 10.2, duration_s: 5, release_on_trigger: true },
+      { support_action: 'step_right', inertia_shaping: false, target_heading_deg: null, enabled: true }]]) {
+    ids.push((await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 6, push, controller, objects: [vase] })).id);
+  }
+  for (const [width, height, maxLines] of [[1280, 720, 3], [1440, 900, 3]]) {
+    const { page, context, consoleErrors } = await suite.open({ width, height });
+    await until(() => page.evaluate((want) => want.every((id) => window.safefall.trialIds().includes(id)), ids), { what: 'trials listed' });
+    const seen = await page.evaluate((want) => {
+      const wrap = document.querySelector('#trials-panel .table-wrap');
+      const right = wrap.getBoundingClientRect().right;
+      const out = { scroll: wrap.scrollWidth - wrap.clientWidth, cutOff: [], broken: [], rows: [] };
+      const lineTops = (range) => new Set([...range.getClientRects()].filter((r) => r.width > 0).map((r) => Math.round(r.top))).size;
+      for (const id of want) {
+        const tr = document.querySelector(`#trials-table tr[data-id="${id}"]`);
+        let lines = 0;  // the row's lines: the most lines of text in one of its cells
+        for (const td of tr.querySelectorAll('td')) {
+          const all = document.createRange();
+          all.selectNodeContents(td);
+          lines = Math.max(lines, lineTops(all));
+        }
+        out.rows.push({ id, lines });
+        for (const td of tr.querySelectorAll('td')) {
+          if (td.getBoundingClientRect().right > right + 1) out.cutOff.push(td.dataset.col);
+          // Each number with its unit (or an arrow with its heading) on one line.
+          const nodes = [];
+          const walk = document.createTreeWalker(td, NodeFilter.SHOW_TEXT);
+          let text = '';
+          for (let n = walk.nextNode(); n; n = walk.nextNode()) { nodes.push([n, text.length]); text += n.data; }
+          const at = (i) => { const [n, o] = nodes.filter(([, o0]) => o0 <= i).pop(); return [n, i - o]; };
+          for (const m of text.matchAll(/(→ )?[-−]?\d+(\.\d+)?( (m\/s|m|s|N)|°)/g)) {
+            const r = document.createRange();
+            r.setStart(...at(m.index));
+            r.setEnd(...at(m.index + m[0].length - 1));
+            r.setEnd(r.endContainer, r.endOffset + 1);
+            if (lineTops(r) > 1) out.broken.push(`${td.dataset.col}: '${m[0]}'`);
+          }
+        }
+      }
+      return out;
+    }, ids);
+    await screenshot(page, `layout_trials_${width}x${height}`);
+    assert.equal(seen.scroll, 0, `${width}×${height}: the table scrolls sideways by ${seen.scroll} px`);
+    assert.deepEqual(seen.cutOff, [], `${width}×${height}: columns cut off`);
+    assert.deepEqual(seen.broken, [], `${width}×${height}: a line break inside a value`);
+    for (const r of seen.rows) assert.ok(r.lines <= maxLines, `${width}×${height}: trial ${r.id}'s row is ${r.lines} lines high (at most ${maxLines})`);
+    assert.deepEqual(consoleErrors, []);
+    await context.close();
+  }
+});
+
 test('414×896 phone: Push on the 3D view pushes, no sideways scrolling, overlays folded', { timeout: 120000 }, async () => {
   const { page, context, consoleErrors } = await suite.open({ width: 414, height: 896 });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
