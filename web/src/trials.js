@@ -215,7 +215,8 @@ export class Trials {
     return t;
   }
 
-  // Reloads the list and the details of the newest trials; returns the newest trial (or null).
+  // Reloads the list (the table shows it as soon as it arrives) and the details of the newest
+  // trials (then the plot); returns the newest trial (or null).
   // Refreshes overlap (the page's first load, a headless trial's reply, each trial_done): only
   // the most recently started one writes the table, so a slow earlier one (its list fetched
   // before a trial ended) never puts back a list without that trial.
@@ -229,6 +230,11 @@ export class Trials {
       return null;
     }
     list = list.slice(0, this.config_.maxListed);
+    if (generation !== this.refreshGeneration_) return this.list[0] ?? null;  // a newer refresh runs
+    // The rows at once (the list has every column), with the details already held; the plot
+    // waits for the details (8 trials' tracks: seconds on a slow machine, the table empty meanwhile).
+    this.list = list.map((t) => this.details_.get(t.id) ?? t);
+    this.renderTable_();
     const withDetails = [];
     for (const t of list.slice(0, this.config_.maxPlotted)) {
       try {

@@ -247,3 +247,30 @@ test('the Last fall box shows a live fall as soon as its result is read, not aft
   assert.deepEqual(consoleErrors, []);
   await context.close();
 });
+
+test('the trials table lists the trials as soon as the list arrives, before their tracks are read', { timeout: 180000 }, async () => {
+  // A page opened on a server with trials: the rows come with the list (every column is in it);
+  // the tracks of the 8 newest (for the plot) take seconds more on a slow machine, and the table
+  // stayed empty until the last of them had arrived. Here they are held until the row shows.
+  const trial = await api(suite.server, 'POST', '/api/v1/trials', { pose: 'stand', max_time_s: 3,
+    push: { heading_deg: 90, force_N: 40, duration_s: 0.2 },
+    controller: { support_action: 'none', inertia_shaping: false, target_heading_deg: null, enabled: true } });
+  let release = null;
+  const released = new Promise((resolve) => { release = resolve; });
+  const { page, context, consoleErrors } = await suite.open({
+    beforeGoto: (p) => p.route((u) => /^\/api\/v1\/trials\/\d+$/.test(new URL(u).pathname), async (route) => {
+      await released;
+      await route.continue();
+    }),
+  });
+  try {
+    await until(() => page.isVisible(`#trials-table tr[data-id="${trial.id}"]`), { timeout_ms: 30000, what: 'the row while its track is held' });
+    assert.match(await page.textContent(`#trials-table tr[data-id="${trial.id}"] td[data-col=strategy]`), /^none$/);
+  } finally {
+    release();
+  }
+  // Then the plot gets the track.
+  await until(async () => (await page.textContent('#track-legend')).includes(`#${trial.id} `), { what: 'the track in the plot\'s legend' });
+  assert.deepEqual(consoleErrors, []);
+  await context.close();
+});
