@@ -14,6 +14,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSoleOnFloor_m = 0.005;  // a sole this close to the floor touches it
+// Below this CoM speed at landing the velocity has no direction to compare a step with.
+constexpr double kMinDirectedSpeed_m_s = 0.05;
 
 // A foot carries the robot when its FSRs say so or its sole touches the floor: tipping over a
 // sole's outer edge, the load sits outside the FSR rectangle and the FSRs read almost nothing
@@ -203,6 +205,23 @@ void SupportPlanner::WidenToTwin(SupportPlan& shaped, const SupportPlan& twin,
   if (std::isfinite(before_m)) shaped.score += shaped.clearance_m - before_m;
 }
 
+void SupportPlanner::WidenToHeading(SupportPlan& plan, double other_heading_deg,
+                                    const PlannerInput& in) const {
+  if (in.target_heading_deg) {
+    const double own = HeadingDistanceDeg(plan.prediction.heading_deg, *in.target_heading_deg);
+    const double other = HeadingDistanceDeg(other_heading_deg, *in.target_heading_deg);
+    if (plan.prediction.falls && other > own) plan.score -= other - own;
+    return;
+  }
+  if (!in.objects || in.objects->empty()) return;
+  const double arc = std::remainder(other_heading_deg - plan.prediction.heading_deg, 360.0);
+  const double center = plan.prediction.heading_deg + 0.5 * arc;
+  const double u = Uncertainty_deg(plan.action, plan.shaping) + 0.5 * std::abs(arc);
+  const double before_m = plan.clearance_m;
+  plan.clearance_m = RobustClearance_m(center, u, in);
+  if (std::isfinite(before_m)) plan.score += plan.clearance_m - before_m;
+}
+
 FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPredictorInput& p,
                                           Side stance, bool shaping, bool with_swing) const {
   if (!shaping || !in.shaping.valid) return p;
@@ -357,13 +376,21 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
   // The swing leg's reaction turns the robot about the stance pivot (swing_reaction.h).
   SwingLegMass leg;
   SwingPivot pivot;
-  if (config_.model_swing_reaction) {
-    leg = SwingLegMassOf(*model_, data, s, swing);
+  if (config_.model_swing_reaction) leg = SwingLegMassOf(*model_, data, s, swing);
+  if (config_.model_swing_reaction || config_.model_throw_stall) {
     pivot = SwingPivotOf(
         stance,
         search_predictor_.Predict(stance, Shaped(in, in.predictor, stance_side, shaping, true)),
         predictor_->config().ground_z_m);
   }
+  // Throw stall: the stance sole pivots about its heel (the stance pivot behind the ankle).
+  bool heel_pivot = false;
+  if (config_.model_throw_stall && !shaping && pivot.valid) {
+    const Eigen::Vector2d piv_S =
+        Eigen::Rotation2Dd(-yaw_stance) * (pivot.p_W.head<2>() - p_stance);
+    heel_pivot = piv_S.x() < 0.0;
+  }
+  const double stall_cos = std::cos(config_.stall_max_angle_deg / kDegPerRad);
   std::array<Eigen::Vector2d, 8> pts;
   // One grid cell: (swing time, direction, radius index 1..n_radii, yaw index). Scores it with
   // the search predictor (coarse) or the full one; fills *out when given and the cell is possible.
@@ -414,11 +441,33 @@ SupportPlan SupportPlanner::PlanStep(Side swing, const PlannerInput& in, SolverD
     // does not capture), is not relied on.
     const Eigen::Vector2d v_land = p.v_W_com.head<2>();
     c.trusted = pred.falls;
-    if (c.trusted && v_land.norm() > 0.05) {
+    if (c.trusted && v_land.norm() > kMinDirectedSpeed_m_s) {
       const double v_heading = HeadingDegFromVector(v_land);
       c.trusted = HeadingDistanceDeg(pred.heading_deg, v_heading) <= config_.max_step_reversal_deg;
     }
+    // Trust (above) is judged on the rigid-body prediction; a stalled throw keeps that verdict.
+    // A throw against the CoM's motion from a heel pivot (docs/controller.md *Throw stall*;
+    // measured: the CoM's motion stops within 0.06 s of the foot leaving, the stance sole rolls
+    // onto its edge, the swing foot lands 0.26 s late): predicted on the stance sole alone from
+    // the CoM at landing at rest, scored over the arc to the rigid-body prediction.
+    const Eigen::Vector2d throw_m = target - p_swing;
+    const Eigen::Vector2d v_at_landing = at_landing[ti].v_W_com.head<2>();
+    const double rigid_heading_deg = pred.heading_deg;
+    if (heel_pivot && throw_m.norm() >= config_.stall_min_throw_m &&
+        v_at_landing.norm() > kMinDirectedSpeed_m_s &&
+        throw_m.dot(v_at_landing) <= -stall_cos * throw_m.norm() * v_at_landing.norm()) {
+      FallPredictorInput at_rest = at_landing[ti];
+      at_rest.v_W_com.setZero();
+      FallPrediction stalled =
+          (accurate ? *predictor_ : search_predictor_).Predict(stance, at_rest);
+      if (stalled.falls) {
+        stalled.time_to_fall_s += taus[ti];
+        c.prediction = stalled;
+        c.throw_stall = true;
+      }
+    }
     Finish(c, in);
+    if (c.throw_stall) WidenToHeading(c, rigid_heading_deg, in);
     c.score -= 1e-3 * (target - p_swing).norm();  // prefer shorter steps on ties
     if (out) {
       c.p_W_step = target;

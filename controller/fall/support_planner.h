@@ -18,7 +18,9 @@
 // step never lands on an object (object_clearance_m), and a step predicted to stop the fall or to
 // reverse against the CoM velocity at landing (the heel or far edge becoming the pivot: a rebound
 // the rigid-body model does not capture) is marked untrusted and only taken if nothing trusted is
-// possible.
+// possible. A throw against the CoM's motion from a stance heel pivot is predicted as a stall (the
+// CoM at landing at rest on the stance sole) and scored over the arc to its rigid-body prediction
+// (SupportPlannerConfig::model_throw_stall).
 //
 // Choice (`auto`): over none, lift left/right, step left/right, each with and without inertia
 // shaping (ShapingEffect, predicted by the controller). With target_heading_deg: the smallest
@@ -99,6 +101,16 @@ struct SupportPlannerConfig {
   // Untrustworthy step (heel pivot, rebound): the predicted heading turns more than this away
   // from the CoM velocity at landing, or the step is predicted to stop the fall.
   double max_step_reversal_deg = 100.0;
+  // Throw stall (docs/controller.md *Throw stall*): an unshaped step that throws the swing foot
+  // at least stall_min_throw_m within stall_max_angle_deg of straight against the CoM velocity at
+  // landing, while the stance sole pivots about its heel (behind the stance ankle), is the move
+  // the rigid-body step model mispredicts: the leg's momentum stops the CoM's motion, the stance
+  // sole rolls and the swing foot lands late. Such a candidate is predicted on the stance sole
+  // alone from the CoM at landing at rest (the published heading), and scored at the worst
+  // heading over the arc from the rigid-body prediction to it (± the step's uncertainty).
+  bool model_throw_stall = true;
+  double stall_min_throw_m = 0.15;
+  double stall_max_angle_deg = 25.0;
   // Shaping model (ShapingEffect, FallController::PredictShaping): the CoM shift toward the
   // polygon's extreme feature along f_d (ComShiftTask) reaches shaping_com_gain of its kinematic
   // target by the time the pivot decides, with a swing task × shaping_swing_fraction; the
@@ -122,6 +134,7 @@ struct SupportPlan {
   StepCell step_cell;                                  // step: its grid cell (ti < 0: none)
   bool shaping = false;                                // inertia shaping is part of the plan
   bool trusted = true;                                 // the prediction can be relied on
+  bool throw_stall = false;                            // step: predicted as a stalled throw
   FallPrediction prediction;                           // after the action (and shaping)
   double clearance_m = 0.0;          // robust clearance of the prediction (objects; +inf without)
   double nominal_clearance_m = 0.0;  // clearance at the predicted heading itself
@@ -225,6 +238,9 @@ class SupportPlanner {
   // anything from nothing to all it is predicted to do — ± the action's uncertainty. The score
   // moves by the clearance's change (the other terms stay). Objects mode only.
   void WidenToTwin(SupportPlan& shaped, const SupportPlan& twin, const PlannerInput& in) const;
+  // The same over the arc from `plan`'s predicted heading to other_heading_deg, ± the plan's own
+  // uncertainty; in target mode the score is the worse of the two headings'. Objects or target.
+  void WidenToHeading(SupportPlan& plan, double other_heading_deg, const PlannerInput& in) const;
 
   static FallPredictorConfig SearchConfig(FallPredictorConfig c, int factor) {
     c.step_s *= std::max(factor, 1);

@@ -52,6 +52,29 @@ TEST(Scenario, F_AutoNeverWorseThanNoneOverEightHeadings) {
   EXPECT_GE(auto_misses, 2);
 }
 
+// A push from the front with an object behind: auto throws a foot forward against the backward
+// fall from the stance heel (docs/controller.md *Throw stall*). The throw stops the CoM's motion
+// and the robot tips over the stance sole toward the swing side (measured −90.5° … −93.0° /
+// +90.9°); the step is predicted as that stall (−102.7° / +102.7°) within the 15°. Before
+// the stall model the rigid-body step model predicted −126.0° … −126.3° / +126.0° (33–36° off).
+TEST(Scenario, F_AForwardThrowInABackwardFallIsPredictedAsAStall) {
+  for (const double push_heading : {180.0, 170.0, -170.0}) {
+    TrialRequest req = SteadyPush("stand", push_heading, 19.0);
+    req.push.height_m = 0.35;
+    req.objects.push_back({"obj", -0.35, 0.0, 0.06, 0.3, 1.0});
+    req.controller.support_action = SupportAction::kAuto;
+    const TrialResult r =
+        RunScenario(req, "f_throw_" + std::to_string(static_cast<int>(push_heading)));
+    ASSERT_TRUE(r.fell) << push_heading;
+    ASSERT_TRUE(r.predicted_heading_deg && r.fall_heading_deg) << push_heading;
+    EXPECT_EQ(r.support_action_used.rfind("step_", 0), 0u) << push_heading;
+    EXPECT_TRUE(r.objects_hit.empty()) << push_heading;
+    EXPECT_LE(HeadingDistanceDeg(*r.predicted_heading_deg, *r.fall_heading_deg), 15.0)
+        << "push " << push_heading << ": predicted " << *r.predicted_heading_deg << ", measured "
+        << *r.fall_heading_deg;
+  }
+}
+
 }  // namespace
 }  // namespace safefall
 
