@@ -8,7 +8,7 @@
 
 import { $ } from './ui.js';
 import { fmt, fmtHeading, headingDistanceDeg } from './frames.js';
-import { hitText, strategyText } from './trial_fields.js';
+import { hitText, pushText, strategyText, trialRecord } from './trial_fields.js';
 
 export const StatusConfig = {
   eventLogLength: 8,
@@ -32,6 +32,11 @@ export class StatusPanel {
   render() {
     const s = this.app_.live.latest;
     if (!s) return;
+    const replay = this.app_.trials.replay;
+    if (replay) {
+      this.renderReplay_(replay, s);
+      return;
+    }
     const c = s.controller ?? {};
     const phase = c.phase ?? '—';
     const ph = $('st-phase');
@@ -54,6 +59,37 @@ export class StatusPanel {
     $('sim-clock').textContent = s.backend && s.backend !== 'sim'
       ? `robot t = ${fmt(s.time_s, 2, 's')}${s.profile ? ` · ${s.profile}` : ''}`
       : `sim t = ${fmt(s.time_s, 2, 's')} · ${s.paused ? 'paused' : 'running'} · ${fmt(s.speed, 2)}×${s.profile ? ` · ${s.profile}` : ''}`;
+    this.renderCandidates_();
+  }
+
+  // A replay shows the replayed trial at the scrubbed time, not the live robot beside it: its
+  // phase then (before the trigger, acting, fallen), its strategy, the lean of the trial's track,
+  // its headings, time to fall and push.
+  renderReplay_(r, s) {
+    const trial = r.trial;
+    const t = r.t ?? 0;
+    const trigger = trial.trigger_time_s, end = trial.fall_end_time_s;
+    let phase = 'balancing';
+    if (Number.isFinite(trigger) && t >= trigger) phase = 'acting';
+    // The track ends at its last sample, a few ms before the fall's end.
+    if (trial.fell && ((Number.isFinite(end) && t >= end) || t >= r.t1)) phase = 'fallen';
+    const ph = $('st-phase');
+    ph.textContent = `replay: ${phase}`;
+    ph.dataset.phase = phase;
+    $('st-action').textContent = strategyText(trial);
+    $('st-default').textContent = fmtHeading(trial.default_heading_deg);
+    const track = Array.isArray(trial.track) ? trial.track : [];
+    let lean = null;
+    for (const k of track) {
+      if (k.t > t) break;
+      lean = k.lean_deg;
+    }
+    $('st-lean').textContent = fmt(lean, 1, '°');
+    $('st-predicted').textContent = fmtHeading(trial.predicted_heading_deg);
+    $('st-target').textContent = fmtHeading(trial.request?.controller?.target_heading_deg);
+    $('st-ttf').textContent = fmt(trial.time_to_fall_s, 2, 's');
+    $('st-push').textContent = pushText(trialRecord(trial));
+    $('sim-clock').textContent = `replay t = ${fmt(t, 2, 's')} · live sim t = ${fmt(s.time_s, 2, 's')}`;
     this.renderCandidates_();
   }
 

@@ -51,6 +51,16 @@ test('replay scrubber moves the track marker and the robot, play/pause/speed, do
   assert.ok(dist(a.m, b.m) > 0.05, `marker moved only ${dist(a.m, b.m)} m`);
   assert.ok(b.t > a.t);
   assert.notEqual(await page.textContent('#replay-time'), label0);
+  // The status panel shows the replayed trial at the scrubbed time, not the live robot (which
+  // stands, balancing, with no push): fallen at the end, its push and its fall.
+  await until(async () => (await page.textContent('#st-phase')) === 'replay: fallen',
+    { what: 'status phase of the replay at its end' });
+  assert.match(await page.textContent('#st-push'), /40\.0 N/);
+  assert.match(await page.textContent('#sim-clock'), /^replay t = /);
+  await page.fill('#replay-scrub', '0');
+  await until(async () => (await page.textContent('#st-phase')) === 'replay: balancing',
+    { what: 'status phase of the replay at its start' });
+  await page.fill('#replay-scrub', '1000');
   // Scrubbing moves the robot: the torso is posed from the trial's first and last frames.
   const torsoAt = (f) => f.bodies.find((q) => q.name === 'torso').pos;
   const frames = trial.frames;
@@ -123,6 +133,8 @@ test('replay scrubber moves the track marker and the robot, play/pause/speed, do
   await page.click('#replay-exit');
   await until(() => page.evaluate(() => window.safefall.replay === null), { what: 'back to live' });
   assert.equal(await page.isVisible('#replay-badge'), false);
+  await until(async () => !(await page.textContent('#st-phase')).startsWith('replay'),
+    { what: 'the status panel back on the live robot' });
   // Back to live: the robot follows the stream again (the live robot stands; the replay ended fallen).
   await until(() => page.evaluate(() => {
     const live = window.safefall.latest.bodies.find((q) => q.name === 'torso').pos;
