@@ -261,7 +261,6 @@ FallPrediction FallPredictor::Run(const SupportPolygon& polygon, const FallPredi
           hinge = true;
           out.contact_changed = true;
           e = EdgeAxis(adj_edge[k]);
-
           w = e * w.dot(e);
           start_hinge();
           hinge_angle_rad = 0.0;

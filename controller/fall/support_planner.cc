@@ -193,16 +193,20 @@ void SupportPlanner::Finish(SupportPlan& plan, const PlannerInput& in) const {
   if (!plan.trusted) plan.score -= 1e3;  // only when nothing trusted is possible
 }
 
+void SupportPlanner::WidenOverArc(SupportPlan& plan, double from_deg, double to_deg,
+                                  double uncertainty_deg, const PlannerInput& in) const {
+  const double arc = std::remainder(to_deg - from_deg, 360.0);
+  const double center = from_deg + 0.5 * arc;
+  const double before_m = plan.clearance_m;
+  plan.clearance_m = RobustClearance_m(center, uncertainty_deg + 0.5 * std::abs(arc), in);
+  if (std::isfinite(before_m)) plan.score += plan.clearance_m - before_m;
+}
+
 void SupportPlanner::WidenToTwin(SupportPlan& shaped, const SupportPlan& twin,
                                  const PlannerInput& in) const {
   if (in.target_heading_deg || !in.objects || in.objects->empty()) return;
-  const double arc =
-      std::remainder(shaped.prediction.heading_deg - twin.prediction.heading_deg, 360.0);
-  const double center = twin.prediction.heading_deg + 0.5 * arc;
-  const double u = Uncertainty_deg(shaped.action, false) + 0.5 * std::abs(arc);
-  const double before_m = shaped.clearance_m;
-  shaped.clearance_m = RobustClearance_m(center, u, in);
-  if (std::isfinite(before_m)) shaped.score += shaped.clearance_m - before_m;
+  WidenOverArc(shaped, twin.prediction.heading_deg, shaped.prediction.heading_deg,
+               Uncertainty_deg(shaped.action, false), in);
 }
 
 void SupportPlanner::WidenToHeading(SupportPlan& plan, double other_heading_deg,
@@ -214,12 +218,8 @@ void SupportPlanner::WidenToHeading(SupportPlan& plan, double other_heading_deg,
     return;
   }
   if (!in.objects || in.objects->empty()) return;
-  const double arc = std::remainder(other_heading_deg - plan.prediction.heading_deg, 360.0);
-  const double center = plan.prediction.heading_deg + 0.5 * arc;
-  const double u = Uncertainty_deg(plan.action, plan.shaping) + 0.5 * std::abs(arc);
-  const double before_m = plan.clearance_m;
-  plan.clearance_m = RobustClearance_m(center, u, in);
-  if (std::isfinite(before_m)) plan.score += plan.clearance_m - before_m;
+  WidenOverArc(plan, plan.prediction.heading_deg, other_heading_deg,
+               Uncertainty_deg(plan.action, plan.shaping), in);
 }
 
 FallPredictorInput SupportPlanner::Shaped(const PlannerInput& in, const FallPredictorInput& p,

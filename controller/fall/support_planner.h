@@ -241,6 +241,10 @@ class SupportPlanner {
   // The same over the arc from `plan`'s predicted heading to other_heading_deg, ± the plan's own
   // uncertainty; in target mode the score is the worse of the two headings'. Objects or target.
   void WidenToHeading(SupportPlan& plan, double other_heading_deg, const PlannerInput& in) const;
+  // Both: the robust clearance over the arc from from_deg to to_deg, ± uncertainty_deg beyond
+  // its ends; the score moves by the clearance's change.
+  void WidenOverArc(SupportPlan& plan, double from_deg, double to_deg, double uncertainty_deg,
+                    const PlannerInput& in) const;
 
   static FallPredictorConfig SearchConfig(FallPredictorConfig c, int factor) {
     c.step_s *= std::max(factor, 1);

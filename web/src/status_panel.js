@@ -63,7 +63,7 @@ export class StatusPanel {
   }
 
   // A replay shows the replayed trial at the scrubbed time, not the live robot beside it: its
-  // phase then (before the trigger, acting, fallen), its strategy, the lean of the trial's track,
+  // phase then (before the trigger, acting, fallen), its strategy, the lean of the replay's pose,
   // its headings, time to fall and push.
   renderReplay_(r, s) {
     const trial = r.trial;
@@ -78,13 +78,7 @@ export class StatusPanel {
     ph.dataset.phase = phase;
     $('st-action').textContent = strategyText(trial);
     $('st-default').textContent = fmtHeading(trial.default_heading_deg);
-    const track = Array.isArray(trial.track) ? trial.track : [];
-    let lean = null;
-    for (const k of track) {
-      if (k.t > t) break;
-      lean = k.lean_deg;
-    }
-    $('st-lean').textContent = fmt(lean, 1, '°');
+    $('st-lean').textContent = fmt(r.sample?.lean_deg, 1, '°');
     $('st-predicted').textContent = fmtHeading(trial.predicted_heading_deg);
     $('st-target').textContent = fmtHeading(trial.request?.controller?.target_heading_deg);
     $('st-ttf').textContent = fmt(trial.time_to_fall_s, 2, 's');

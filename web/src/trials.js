@@ -106,7 +106,7 @@ export class Trials {
     this.list = [];
     this.details_ = new Map();
     this.refreshGeneration_ = 0;  // the latest refresh() started (an older one writes nothing)
-    this.replay = null;  // {trial, t0, t1, t, playing, speed}
+    this.replay = null;  // {trial, t0, t1, t, playing, speed, sample (the pose at t)}
     this.$ = (id) => document.getElementById(id);
     this.table_ = this.$('trials-table');
     this.tbody_ = this.table_.querySelector('tbody');
@@ -377,6 +377,7 @@ export class Trials {
       this.$('replay-scrub').value = String(pos);
     }
     this.$('replay-time').textContent = `${(r.t - r.t0).toFixed(2)} / ${(r.t1 - r.t0).toFixed(2)} s`;
+    r.sample = sample;
     this.hooks_.onReplayFrame?.(sample, r);
   }
 }
